@@ -1,0 +1,35 @@
+//! Typed errors. Every error names the offending quantity and its valid range.
+use thiserror::Error;
+
+/// An argument of a special function or a rod solution lies outside its documented domain.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("{function}: argument `{argument}` = {value} is outside the valid range {range}")]
+pub struct DomainError {
+    /// The function that was called.
+    pub function: &'static str,
+    /// The name of the offending argument.
+    pub argument: &'static str,
+    /// The value that was passed (its real part for dual numbers).
+    pub value: f64,
+    /// The valid range, in words.
+    pub range: &'static str,
+}
+
+impl DomainError {
+    /// Build a domain error.
+    pub fn new(function: &'static str, argument: &'static str, value: f64, range: &'static str) -> Self {
+        Self { function, argument, value, range }
+    }
+}
+
+/// A physical parameter is invalid (non-finite, out of range).
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("parameter `{field}` = {value} is invalid: valid range is {range}")]
+pub struct ParameterError {
+    /// The field name, as in the serde record (e.g. `force_pn`).
+    pub field: &'static str,
+    /// The value supplied.
+    pub value: f64,
+    /// The valid range, in words, with units.
+    pub range: &'static str,
+}

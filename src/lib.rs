@@ -1,0 +1,19 @@
+//! # plectoneme
+//!
+//! Shape and energetics of twisted, stretched DNA modelled as a Kirchhoff rod.
+//!
+//! Units throughout: lengths in nm, forces in pN, moments and energies in pN·nm, moduli in pN·nm²,
+//! temperature in kelvin, salt in mol/L.
+//!
+//! * [`special`]: elliptic integrals, Jacobi elliptic functions and modified Bessel functions, generic over
+//!   num-dual's [`DualNum`](num_dual::DualNum) so that derivatives are exact.
+//! * [`rod`]: closed-form equilibria of the Kirchhoff rod (the localizing end loop).
+//! * [`params`]: validated physical parameters and derived quantities.
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod params;
+pub mod rod;
+pub mod special;
+
+pub use error::{DomainError, ParameterError};

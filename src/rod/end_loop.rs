@@ -1,0 +1,350 @@
+//! The localizing (end-loop) solution of the isotropic, inextensible Kirchhoff rod (paper §3, corrected).
+//!
+//! Notation: force F along e_z, λ = √(Kb/F), u = s/λ, b = M3·λ/Kb, z = Z′ = cos θ (θ: angle of the tangent
+//! to the force), φ: azimuth of the tangent. With both end tangents along e_z the moment about the force axis is
+//! M_z = M3, and the energy integral of the rod gives (derivation in `docs/model.md`)
+//!
+//! (dz/du)² = 2(1 − z)(z − z1)(z3 − z),   z1 < 1 ≤ z3,   b² = (1 + z1)(1 + z3)   (paper eq 8, an identity),
+//!
+//! solved by z = z1 + (1 − z1)·sn²(βu | m) with **β = √((z3 − z1)/2)** (the factor the paper's eqs 6, 7, 10,
+//! 18b miss), m = (1 − z1)/(z3 − z1), m1 = 1 − m = (z3 − 1)/(z3 − z1). The loop's ends sit at βL1/(2λ) = K(m).
+//! With v = βu and (sn, cn, dn) = (sn, cn, dn)(v | m):
+//!
+//! * Z(s) = s + λ·((z3 − 1)·v/β − 2β·E(am v | m))           (paper eq 6 corrected)
+//! * φ(s) = b/(β(1 + z1)) · Π(−(1 − z1)/(1 + z1); am v | m)   (from φ′ = M3/(Kb(1 + z)))
+//! * X = λ√(1 − z1)·(−2β sn dn cos φ + b cn sin φ)/√(1 + z),
+//!   Y = λ√(1 − z1)·(−2β sn dn sin φ − b cn cos φ)/√(1 + z)   (from M + P × F = M3·e_z)
+//! * curvature κ² = 2(h − z)/λ², h = (1 + z1 + z3 − z1 z3)/2;  moment M = (−F·Y, F·X, M3).
+//!
+//! The origin is chosen so that M + P × F = M3·e_z; the loop's two-fold symmetry axis is then the y axis
+//! (P(−s) = (−X, Y, −Z)(s)) and the apex P(0) lies on it.
+//!
+//! **Homoclinic limit** z3 → 1 (m1 → 0): sn = tanh v, cn = dn = sech v, E = tanh v and
+//! Π = [v + √ν·atan(√ν·tanh v)]·(1 + z1)/2 with ν = (1 − z1)/(1 + z1). At each point the first-order
+//! correction of the finite form, (m1/4)·cosh²v relative (DLMF 22.10.ii), is compared with round-off: below
+//! 1e-18 the homoclinic closed forms are used (`LoopForm` records which form the loop-level quantities use).
+//!
+//! All lengths are in nm, forces in pN, moments in pN·nm; every function is generic over
+//! [`DualNum`](num_dual::DualNum), so derivatives with respect to s or to the parameters are exact.
+use crate::error::DomainError;
+use crate::special::elliptic::{e_comp, e_scd, k_comp, pi_comp, pi_scd};
+use crate::special::jacobi::jacobi_unchecked;
+use nalgebra::Vector3;
+use num_dual::DualNum;
+use std::f64::consts::PI;
+
+/// Below this, the relative finite-length correction is far below round-off (2^-53 ≈ 1.1e-16).
+const SWITCH: f64 = 1e-18;
+
+/// Which closed form the loop-level quantities (length, writhe, deficit, energy) use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LoopForm {
+    /// Finite-length elliptic form (z3 > 1): the loop has length L1 = 2λK(m)/β.
+    Finite,
+    /// Homoclinic (z3 → 1): the finite-length correction m1·(1 + K) is below 1e-18, or z3 = 1 exactly.
+    /// The loop is infinitely long; its writhe, extension deficit and bending energy are finite.
+    Homoclinic,
+}
+
+/// The localizing end loop for given force, bending modulus and twist moment. All fields are derived.
+#[derive(Debug, Clone, Copy)]
+pub struct EndLoop<D> {
+    force: D,
+    lambda: D,
+    b: D,
+    z1: D,
+    /// 1 − z1 and 1 + z1, formed without cancellation.
+    one_minus_z1: D,
+    one_plus_z1: D,
+    z3m1: D,
+    beta: D,
+    m: D,
+    m1: D,
+    /// K(m) (∞ in the homoclinic form).
+    k: D,
+    form: LoopForm,
+}
+
+fn finite_pos(f: &'static str, name: &'static str, x: f64, range: &'static str) -> Result<(), DomainError> {
+    if x.is_finite() && x > 0.0 {
+        Ok(())
+    } else {
+        Err(DomainError::new(f, name, x, range))
+    }
+}
+
+/// Cross product of two 3-vectors of dual numbers.
+fn cross<D: DualNum<f64> + Copy>(a: &Vector3<D>, b: &Vector3<D>) -> Vector3<D> {
+    Vector3::new(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+}
+
+/// sn, cn, dn, E(am v) and Π(n; am v) at one point, in the form chosen there.
+struct Point<D> {
+    sn: D,
+    cn: D,
+    dn: D,
+    e: D,
+    pi: D,
+}
+
+impl<D: DualNum<f64> + Copy> EndLoop<D> {
+    /// The loop for force F (pN), bending modulus Kb (pN·nm²), twist moment M3 (pN·nm) and z3 − 1 ≥ 0 (the
+    /// complementary form of z3; 0 gives the homoclinic loop). Then z1 = b²/(1 + z3) − 1, which must lie in
+    /// (−1, 1): 0 < |b| < √(2(1 + z3)) (|b| → 0 is the planar elastica, |b| → √(2(1+z3)) the straight rod).
+    pub fn new(force_pn: D, kb_pn_nm2: D, m3_pn_nm: D, z3_minus_1: D) -> Result<Self, DomainError> {
+        const F: &str = "EndLoop::new";
+        finite_pos(F, "force_pn", force_pn.re(), "(0, ∞) pN")?;
+        finite_pos(F, "kb_pn_nm2", kb_pn_nm2.re(), "(0, ∞) pN·nm²")?;
+        if !(z3_minus_1.re().is_finite() && z3_minus_1.re() >= 0.0) {
+            return Err(DomainError::new(F, "z3_minus_1", z3_minus_1.re(), "[0, ∞)"));
+        }
+        if !m3_pn_nm.re().is_finite() {
+            return Err(DomainError::new(F, "m3_pn_nm", m3_pn_nm.re(), "finite"));
+        }
+        let lambda = (kb_pn_nm2 / force_pn).sqrt();
+        let b = m3_pn_nm * lambda / kb_pn_nm2;
+        let two_z3 = z3_minus_1 + 2.0; // 1 + z3
+        let one_plus_z1 = b * b / two_z3;
+        let one_minus_z1 = (two_z3 * 2.0 - b * b) / two_z3;
+        if !(one_plus_z1.re() > 0.0 && one_minus_z1.re() > 0.0) {
+            return Err(DomainError::new(
+                F,
+                "m3_pn_nm",
+                m3_pn_nm.re(),
+                "0 < |M3|·λ/Kb < √(2(1 + z3)) (a loop exists only below the straight-rod torque)",
+            ));
+        }
+        Ok(Self::build(force_pn, lambda, b, one_minus_z1, one_plus_z1, z3_minus_1))
+    }
+
+    /// The homoclinic (infinitely long) loop, z3 = 1: z1 = b²/2 − 1, requires 0 < |b| < 2.
+    pub fn homoclinic(force_pn: D, kb_pn_nm2: D, m3_pn_nm: D) -> Result<Self, DomainError> {
+        Self::new(force_pn, kb_pn_nm2, m3_pn_nm, D::zero())
+    }
+
+    /// The loop from its shape parameters: 1 − z1 ∈ (0, 2) and z3 − 1 ≥ 0, with M3 = +Kb·√((1+z1)(1+z3))/λ.
+    pub fn from_shape(
+        force_pn: D,
+        kb_pn_nm2: D,
+        one_minus_z1: D,
+        z3_minus_1: D,
+    ) -> Result<Self, DomainError> {
+        const F: &str = "EndLoop::from_shape";
+        finite_pos(F, "force_pn", force_pn.re(), "(0, ∞) pN")?;
+        finite_pos(F, "kb_pn_nm2", kb_pn_nm2.re(), "(0, ∞) pN·nm²")?;
+        if !(one_minus_z1.re() > 0.0 && one_minus_z1.re() < 2.0) {
+            return Err(DomainError::new(F, "one_minus_z1", one_minus_z1.re(), "(0, 2)"));
+        }
+        if !(z3_minus_1.re().is_finite() && z3_minus_1.re() >= 0.0) {
+            return Err(DomainError::new(F, "z3_minus_1", z3_minus_1.re(), "[0, ∞)"));
+        }
+        let lambda = (kb_pn_nm2 / force_pn).sqrt();
+        let one_plus_z1 = -one_minus_z1 + 2.0;
+        let b = (one_plus_z1 * (z3_minus_1 + 2.0)).sqrt();
+        Ok(Self::build(force_pn, lambda, b, one_minus_z1, one_plus_z1, z3_minus_1))
+    }
+
+    fn build(force: D, lambda: D, b: D, one_minus_z1: D, one_plus_z1: D, z3m1: D) -> Self {
+        let z3_minus_z1 = one_minus_z1 + z3m1;
+        let beta = (z3_minus_z1 * 0.5).sqrt();
+        let m = one_minus_z1 / z3_minus_z1;
+        let m1 = z3m1 / z3_minus_z1;
+        let (k, form) = if m1.re() == 0.0 {
+            (D::from(f64::INFINITY), LoopForm::Homoclinic)
+        } else {
+            let k = k_comp(m1);
+            // The loop-level finite-length corrections are O(m1·K) relative.
+            let form =
+                if m1.re() * (1.0 + k.re()) < SWITCH { LoopForm::Homoclinic } else { LoopForm::Finite };
+            (k, form)
+        };
+        Self {
+            force,
+            lambda,
+            b,
+            z1: -one_minus_z1 + 1.0,
+            one_minus_z1,
+            one_plus_z1,
+            z3m1,
+            beta,
+            m,
+            m1,
+            k,
+            form,
+        }
+    }
+
+    /// λ = √(Kb/F) in nm.
+    pub fn lambda_nm(&self) -> D {
+        self.lambda
+    }
+    /// b = M3·λ/Kb (dimensionless twist moment).
+    pub fn b(&self) -> D {
+        self.b
+    }
+    /// M3 in pN·nm.
+    pub fn m3_pn_nm(&self) -> D {
+        self.b * self.force * self.lambda
+    }
+    /// z1 = cos θ at the apex.
+    pub fn z1(&self) -> D {
+        self.z1
+    }
+    /// z3 − 1 ≥ 0.
+    pub fn z3_minus_1(&self) -> D {
+        self.z3m1
+    }
+    /// β = √((z3 − z1)/2), the factor in the elliptic argument βs/λ.
+    pub fn beta(&self) -> D {
+        self.beta
+    }
+    /// Elliptic parameter m = (1 − z1)/(z3 − z1) and its complement m1 = (z3 − 1)/(z3 − z1).
+    pub fn parameter(&self) -> (D, D) {
+        (self.m, self.m1)
+    }
+    /// h = (1 + z1 + z3 − z1·z3)/2, the conserved Kb|t′|²/(2F) + z.
+    pub fn h(&self) -> D {
+        // h − 1 = (1 − z1)(z3 − 1)/2
+        self.one_minus_z1 * self.z3m1 * 0.5 + 1.0
+    }
+    /// Which form the loop-level quantities use.
+    pub fn form(&self) -> LoopForm {
+        self.form
+    }
+
+    /// Half the loop length, L1/2 = λK(m)/β in nm (`None` when z3 = 1 exactly: the loop is infinite).
+    pub fn half_length_nm(&self) -> Option<D> {
+        (self.m1.re() > 0.0).then(|| self.lambda * self.k / self.beta)
+    }
+
+    fn check_s(&self, s: D) -> Result<(), DomainError> {
+        if !s.re().is_finite() {
+            return Err(DomainError::new("EndLoop", "s_nm", s.re(), "finite, |s| ≤ L1/2"));
+        }
+        if self.m1.re() > 0.0 {
+            let half = (self.lambda * self.k / self.beta).re();
+            // one ulp of slack: s = ±L1/2 computed by the caller may round past the end.
+            if s.re().abs() > half * (1.0 + 4.0 * f64::EPSILON) {
+                return Err(DomainError::new("EndLoop", "s_nm", s.re(), "|s| ≤ L1/2 = λK(m)/β"));
+            }
+        }
+        Ok(())
+    }
+
+    /// ν = (1 − z1)/(1 + z1) = −n, the characteristic of the azimuth integral.
+    fn nu(&self) -> D {
+        self.one_minus_z1 / self.one_plus_z1
+    }
+
+    fn point(&self, s: D) -> Point<D> {
+        let v = self.beta * s / self.lambda;
+        let n = -self.nu();
+        let vr = v.re().abs();
+        // cosh² v overflows past |v| ≈ 355; then the finite form applies anyway (m1 ≥ 1e-300 > 0).
+        let homoclinic = self.m1.re() == 0.0 || (vr < 300.0 && self.m1.re() * vr.cosh().powi(2) < SWITCH);
+        if homoclinic {
+            let (t, sech) = (v.tanh(), v.cosh().recip());
+            let nu = self.nu();
+            let sq = nu.sqrt();
+            let pi = (v + sq * (sq * t).atan()) * self.one_plus_z1 * 0.5;
+            Point { sn: t, cn: sech, dn: sech, e: t, pi }
+        } else {
+            // |v| ≤ K is guaranteed by check_s, so the amplitude lies in [−π/2, π/2].
+            let j = jacobi_unchecked(v, self.m, self.m1);
+            let cn = if j.cn.re() < 0.0 { D::zero() } else { j.cn };
+            let e = e_scd(j.sn, cn, j.dn, self.m, self.m1);
+            let pi = pi_scd(n, j.sn, cn, j.dn);
+            Point { sn: j.sn, cn, dn: j.dn, e, pi }
+        }
+    }
+
+    /// z(s) = Z′(s) = cos θ (paper eq 7 corrected), formed as 1 − (1 − z1)cn².
+    pub fn z_prime(&self, s_nm: D) -> Result<D, DomainError> {
+        self.check_s(s_nm)?;
+        let p = self.point(s_nm);
+        Ok(-self.one_minus_z1 * p.cn * p.cn + 1.0)
+    }
+
+    /// Position P(s) = (X, Y, Z) in nm.
+    pub fn position(&self, s_nm: D) -> Result<Vector3<D>, DomainError> {
+        self.check_s(s_nm)?;
+        Ok(self.position_at(s_nm, &self.point(s_nm)))
+    }
+
+    fn azimuth(&self, p: &Point<D>) -> D {
+        self.b / (self.beta * self.one_plus_z1) * p.pi
+    }
+
+    fn position_at(&self, s: D, p: &Point<D>) -> Vector3<D> {
+        let v = self.beta * s / self.lambda;
+        let (sphi, cphi) = self.azimuth(p).sin_cos();
+        let one_plus_z = self.one_plus_z1 + self.one_minus_z1 * p.sn * p.sn;
+        let pref = self.lambda * (self.one_minus_z1 / one_plus_z).sqrt();
+        let a = self.beta * p.sn * p.dn * 2.0;
+        let bc = self.b * p.cn;
+        let x = pref * (-a * cphi + bc * sphi);
+        let y = pref * (-a * sphi - bc * cphi);
+        let z = s + self.lambda * (self.z3m1 * v / self.beta - self.beta * p.e * 2.0);
+        Vector3::new(x, y, z)
+    }
+
+    /// Unit tangent t = (sin θ cos φ, sin θ sin φ, cos θ), sin θ = √(1 − z1)·cn·√(1 + z).
+    pub fn tangent(&self, s_nm: D) -> Result<Vector3<D>, DomainError> {
+        self.check_s(s_nm)?;
+        let p = self.point(s_nm);
+        let (sphi, cphi) = self.azimuth(&p).sin_cos();
+        let one_plus_z = self.one_plus_z1 + self.one_minus_z1 * p.sn * p.sn;
+        let sin_theta = (self.one_minus_z1 * one_plus_z).sqrt() * p.cn;
+        Ok(Vector3::new(sin_theta * cphi, sin_theta * sphi, -self.one_minus_z1 * p.cn * p.cn + 1.0))
+    }
+
+    /// Curvature κ(s) = √(2(h − z))/λ in 1/nm, with h − z = (1 − z1)((z3 − 1)/2 + cn²).
+    pub fn curvature(&self, s_nm: D) -> Result<D, DomainError> {
+        self.check_s(s_nm)?;
+        let p = self.point(s_nm);
+        Ok((self.one_minus_z1 * (self.z3m1 * 0.5 + p.cn * p.cn) * 2.0).sqrt() / self.lambda)
+    }
+
+    /// Internal moment M(s) = M3·e_z − P × F·e_z = (−F·Y, F·X, M3) in pN·nm.
+    pub fn moment(&self, s_nm: D) -> Result<Vector3<D>, DomainError> {
+        let p = self.position(s_nm)?;
+        let f = Vector3::new(D::zero(), D::zero(), self.force);
+        Ok(Vector3::new(D::zero(), D::zero(), self.m3_pn_nm()) - cross(&p, &f))
+    }
+
+    /// Writhe of the loop relative to the straight rod along e_z (Fuller's formula,
+    /// Wr = (1/2π)∫(1 − z)φ′ ds): finite (b/(πβ))·(2Π(n|m)/(1 + z1) − K(m)), homoclinic (2/π)·atan(2β/b).
+    pub fn writhe(&self) -> D {
+        match self.form {
+            LoopForm::Homoclinic => (self.beta * 2.0 / self.b).atan() * (2.0 / PI),
+            LoopForm::Finite => {
+                let pi = pi_comp(-self.nu(), self.m1);
+                self.b / (self.beta * PI) * (pi * 2.0 / self.one_plus_z1 - self.k)
+            }
+        }
+    }
+
+    /// Extension deficit L1 − (Z(L1/2) − Z(−L1/2)) in nm: finite 4βλE(m) − 2λ(z3 − 1)K/β; homoclinic 4βλ.
+    pub fn extension_deficit_nm(&self) -> D {
+        match self.form {
+            LoopForm::Homoclinic => self.beta * self.lambda * 4.0,
+            LoopForm::Finite => {
+                self.beta * self.lambda * e_comp(self.m1) * 4.0
+                    - self.lambda * self.z3m1 * self.k / self.beta * 2.0
+            }
+        }
+    }
+
+    /// Bending energy of the loop ∫(Kb/2)κ² ds = F·(h·L1 − ΔZ) = F·(deficit + (h − 1)·L1) in pN·nm;
+    /// homoclinic 4βλF (the excess over the straight rod).
+    pub fn bending_energy_pn_nm(&self) -> D {
+        let deficit = self.extension_deficit_nm();
+        match self.form {
+            LoopForm::Homoclinic => deficit * self.force,
+            LoopForm::Finite => {
+                let l1 = self.lambda * self.k / self.beta * 2.0;
+                (deficit + (self.h() - 1.0) * l1) * self.force
+            }
+        }
+    }
+}
