@@ -43,10 +43,10 @@ Conventions (mpmath / Abramowitz-Stegun, parameter m = k^2)
 
 How the values are computed
 ---------------------------
-Working precision is chosen per row: ``dps = 80 + ceil(-log10 m1) + ceil(-log10 m)`` (each
-term only when 0 < m1 < 1, resp. 0 < m < 1), i.e. >= 80 significant digits, ~460 for
-m1 = 1e-300. This (a) makes m = 1 - m1 (and m1 = 1 - m) *exact* in mpmath, (b) absorbs the
-cancellation of the 1/m1 and 1/m terms in the derivative formulas.
+Working precision is chosen per row: ``dps = 80 + ceil(-log10 m1) + 2 ceil(-log10 m)`` (only
+when 0 < m < 1), i.e. >= 80 significant digits, ~380 for m1 = 1e-300, ~680 for m = 1e-300.
+This (a) makes m = 1 - m1 (and m1 = 1 - m) *exact* in mpmath, (b) absorbs the cancellation of
+the 1/m1 and 1/m terms in the derivative formulas.
 
 * Elliptic integrals: Carlson's symmetric forms (DLMF 19.25.1, 19.25.5, 19.25.7, 19.25.14),
   evaluated with mpmath's ``elliprf``/``elliprd``/``elliprj`` and written so that the
@@ -118,14 +118,17 @@ COLUMNS = ["func", "a", "b", "c", "value", "da", "db", "d2a", "cond", "cond_da",
 # precision handling
 # --------------------------------------------------------------------------------------------
 
-def row_dps(p):
-    """Working precision for a row whose parameter (m, or m1 for the *_comp entries) is the double p.
+def row_dps(p, comp):
+    """Working precision for a row whose parameter is the double p (m, or m1 when comp).
 
-    The expression is symmetric in m and m1 = 1 - m, so it is the same for both entry kinds."""
+    BASE_DPS + ceil(-log10 m1) + 2 ceil(-log10 m): the m1 term makes m = 1 - m1 exact and absorbs
+    the single 1/m1 cancellation of the m-derivative formulas; the m-derivative formulas cancel
+    twice near m = 0 (d2K/dm2 = (K/4 - (1 - 2m) K')/(m m1) with K' itself a 0/0 form), hence 2x."""
     d = BASE_DPS
     if 0 < p < 1:
         q = 1.0 - p  # > 0 for every double p < 1; only its order of magnitude is used
-        d += int(math.ceil(-math.log10(p))) + int(math.ceil(-math.log10(q)))
+        m, m1 = (q, p) if comp else (p, q)
+        d += int(math.ceil(-math.log10(m1))) + 2 * int(math.ceil(-math.log10(m)))
     return d
 
 
@@ -614,7 +617,7 @@ def build_inputs():
             t = rng.random() if r < 0.85 else -rng.random()
             pts.append((t, rng.choice(ps)))
         for t, mm in pts[:k]:
-            with mp.workdps(row_dps(mm)):
+            with mp.workdps(row_dps(mm, comp)):
                 m, m1 = split_m(mm, comp)
                 K = cK(m, m1)
                 u = f64(t * K)  # t = +-1 gives the double nearest to +-K
@@ -650,7 +653,7 @@ def dps_for(func, a, b, c):
         p = c
     else:
         p = b
-    return row_dps(p)
+    return row_dps(p, func.endswith("_comp"))
 
 
 def evaluate_point(func, a, b, c):
@@ -785,7 +788,7 @@ def selfcheck():
                     [0, mp.pi / 2, phi])
         assert rel_agree(q, cPi_inc(phi, n, m, m1), mpf(10) ** -30)
         # Legendre relation at tiny m1, exact parameters
-    with mp.workdps(row_dps(1e-300)):
+    with mp.workdps(row_dps(1e-300, True)):
         m1 = mpf(1e-300)
         m = 1 - m1
         lhs = cE(m, m1) * cK(m1, m) + cE(m1, m) * cK(m, m1) - cK(m, m1) * cK(m1, m)
@@ -865,7 +868,7 @@ def selfcheck():
                     assert rel_agree(r0[name][0], r1[name][0], mpf(10) ** -55)
                     assert rel_agree(r0[name][1][1], (r1[name][0] - r0[name][0]) / hh, mpf(10) ** -50), name
         # reflection vs direct at tiny m1 near K
-    with mp.workdps(row_dps(1e-200)):
+    with mp.workdps(row_dps(1e-200, True)):
         m1 = mpf(1e-200)
         m = 1 - m1
         K = cK(m, m1)
@@ -892,7 +895,8 @@ def _work(item):
 
 def main():
     t0 = time.time()
-    selfcheck()
+    if "--skip-selfcheck" not in sys.argv[1:]:
+        selfcheck()
     inputs = build_inputs()
     drng = random.Random(SEED + 1)
     items = [(func, a, b, c, drng.random() < DERIV_FRACTION) for (func, a, b, c) in inputs]

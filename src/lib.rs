@@ -9,10 +9,12 @@
 //!   num-dual's [`DualNum`](num_dual::DualNum) so that derivatives are exact.
 //! * [`rod`]: closed-form equilibria of the Kirchhoff rod (the localizing end loop).
 //! * [`params`]: validated physical parameters and derived quantities.
+//! * [`plot`]: small SVG line charts for the command line and the examples.
 #![warn(missing_docs)]
 
 pub mod error;
 pub mod params;
+pub mod plot;
 pub mod rod;
 pub mod special;
 

@@ -236,12 +236,21 @@ impl<D: DualNum<f64> + Copy> EndLoop<D> {
         self.one_minus_z1 / self.one_plus_z1
     }
 
+    /// Whether the homoclinic closed forms are used at arc length s: the finite form's first-order correction
+    /// (m1/4)·cosh²v is below round-off there.
+    fn homoclinic_at(&self, s: D) -> bool {
+        let vr = (self.beta * s / self.lambda).re().abs();
+        // cosh² v overflows past |v| ≈ 355; there m1·cosh²v ≥ 1 for any representable m1 > 0.
+        self.m1.re() == 0.0 || (vr < 300.0 && self.m1.re() * vr.cosh().powi(2) < SWITCH)
+    }
+
     fn point(&self, s: D) -> Point<D> {
+        self.point_in(s, self.homoclinic_at(s))
+    }
+
+    fn point_in(&self, s: D, homoclinic: bool) -> Point<D> {
         let v = self.beta * s / self.lambda;
         let n = -self.nu();
-        let vr = v.re().abs();
-        // cosh² v overflows past |v| ≈ 355; then the finite form applies anyway (m1 ≥ 1e-300 > 0).
-        let homoclinic = self.m1.re() == 0.0 || (vr < 300.0 && self.m1.re() * vr.cosh().powi(2) < SWITCH);
         if homoclinic {
             let (t, sech) = (v.tanh(), v.cosh().recip());
             let nu = self.nu();
@@ -344,6 +353,91 @@ impl<D: DualNum<f64> + Copy> EndLoop<D> {
             LoopForm::Finite => {
                 let l1 = self.lambda * self.k / self.beta * 2.0;
                 (deficit + (self.h() - 1.0) * l1) * self.force
+            }
+        }
+    }
+}
+
+impl EndLoop<f64> {
+    /// The loop whose ends sit at ±L1/2 (paper eqs 10 and 18b with the factor β: βL1/(2λ) = K(m)) for the
+    /// given total length L1 (nm): z3 − 1 solved by bisection in ln(z3 − 1) over [1e-300, 1e6] (at most 2000
+    /// halvings; the root is bracketed because L1 decreases monotonically from ∞ to 0 as z3 grows). A loop
+    /// longer than the one at z3 − 1 = 1e-300 is homoclinic to round-off and is returned in that form.
+    pub fn with_length(f: f64, kb: f64, m3: f64, length_nm: f64) -> Result<Self, DomainError> {
+        if !(length_nm.is_finite() && length_nm > 0.0) {
+            return Err(DomainError::new("EndLoop::with_length", "length_nm", length_nm, "(0, ∞) nm"));
+        }
+        let half = |eps: f64| -> Result<f64, DomainError> {
+            let l = EndLoop::new(f, kb, m3, eps)?;
+            Ok(l.lambda * l.k / l.beta)
+        };
+        let (mut lo, mut hi) = (1e-300f64.ln(), 1e6f64.ln());
+        if half(lo.exp())? < 0.5 * length_nm {
+            return EndLoop::new(f, kb, m3, 0.0);
+        }
+        if half(hi.exp())? > 0.5 * length_nm {
+            return Err(DomainError::new(
+                "EndLoop::with_length",
+                "length_nm",
+                length_nm,
+                "longer than the loop at z3 − 1 = 1e6",
+            ));
+        }
+        for _ in 0..2000 {
+            let mid = 0.5 * (lo + hi);
+            if half(mid.exp())? > 0.5 * length_nm {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+            if hi - lo < 1e-15 * lo.abs().max(1.0) {
+                break;
+            }
+        }
+        EndLoop::new(f, kb, m3, (0.5 * (lo + hi)).exp())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// At the point where the automatic switch changes form, both forms agree to round-off (the neglected
+    /// correction is < 1e-18 relative). Bounds, times (1 + v) for the condition number v·tanh v of sech v
+    /// (a relative rounding of the AGM acts like one of u): sn, cn, dn 1e-15 (a few roundings of tanh/sech
+    /// against the Gauss transformation); E, Π and the position/λ 4e-15 (sums of Carlson integrals, each
+    /// with ~10 roundings).
+    #[test]
+    fn switch_between_finite_and_homoclinic_forms_is_continuous() {
+        for &z3m1 in &[1e-20, 1e-26, 1e-40] {
+            let l = EndLoop::new(2.0, 205.0, 28.0, z3m1).unwrap();
+            assert_eq!(l.form(), LoopForm::Homoclinic);
+            // Find the switch point by bisection in s.
+            let (mut lo, mut hi) = (0.0, l.half_length_nm().unwrap());
+            assert!(l.homoclinic_at(lo) && !l.homoclinic_at(hi));
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if l.homoclinic_at(mid) {
+                    lo = mid
+                } else {
+                    hi = mid
+                }
+            }
+            for s in [lo, hi] {
+                let cond = 1.0 + (l.beta() * s / l.lambda_nm()).abs();
+                let (ph, pf) = (l.point_in(s, true), l.point_in(s, false));
+                let (xh, xf) = (l.position_at(s, &ph), l.position_at(s, &pf));
+                let d = (xh - xf).norm() / l.lambda_nm();
+                assert!(d < 4e-15 * cond, "z3-1 = {z3m1:e}: jump {d:e} at s = {s}");
+                for (a, b, tol) in [
+                    (ph.sn, pf.sn, 1e-15),
+                    (ph.cn, pf.cn, 1e-15),
+                    (ph.dn, pf.dn, 1e-15),
+                    (ph.e, pf.e, 4e-15),
+                    (ph.pi, pf.pi, 4e-15),
+                ] {
+                    assert!((a - b).abs() <= tol * cond * a.abs(), "z3-1 = {z3m1:e}: {a} vs {b}");
+                }
             }
         }
     }

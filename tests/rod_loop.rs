@@ -1,0 +1,190 @@
+//! Loop-level quantities of the end loop against direct quadrature of the closed-form centreline, the
+//! homoclinic limit, mirror symmetry, and typed errors.
+use num_dual::Dual64;
+use plectoneme::rod::{EndLoop, LoopForm};
+use std::f64::consts::PI;
+
+const F: f64 = 2.0;
+const KB: f64 = 205.0;
+
+fn m3(b: f64) -> f64 {
+    b * KB / (KB / F).sqrt()
+}
+
+/// Gauss–Legendre nodes and weights on [−1, 1] (Newton on P_n; accurate to ~1e-16 for n ≤ 40).
+fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
+    (1..=n)
+        .map(|i| {
+            let mut x = (PI * (i as f64 - 0.25) / (n as f64 + 0.5)).cos();
+            let mut dp = 0.0;
+            for _ in 0..100 {
+                let (mut p0, mut p1) = (1.0, x);
+                for k in 2..=n {
+                    let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
+                    p0 = p1;
+                    p1 = p2;
+                }
+                dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
+                let dx = p1 / dp;
+                x -= dx;
+                if dx.abs() < 1e-17 {
+                    break;
+                }
+            }
+            (x, 2.0 / ((1.0 - x * x) * dp * dp))
+        })
+        .collect()
+}
+
+/// Composite 20-point Gauss–Legendre on [a, b] with `panels` panels: for these analytic integrands
+/// (scale λ ≈ 10 nm, panels ≤ 3 nm) the quadrature error is far below 1e-15 relative.
+fn integrate(f: impl Fn(f64) -> f64, a: f64, b: f64, panels: usize) -> f64 {
+    let gl = gauss_legendre(20);
+    let h = (b - a) / panels as f64;
+    let mut sum = 0.0;
+    for p in 0..panels {
+        let c = a + (p as f64 + 0.5) * h;
+        sum += gl.iter().map(|(x, w)| w * f(c + 0.5 * h * x)).sum::<f64>() * 0.5 * h;
+    }
+    sum
+}
+
+/// Fuller's writhe density (e_z × t)·t′/(2π(1 + t_z)) from the closed-form tangent, t′ by a dual number.
+fn writhe_density(l: &EndLoop<Dual64>, s: f64) -> f64 {
+    let t = l.tangent(Dual64::from_re(s).derivative()).unwrap();
+    let (tx, ty, tz) = (t[0].re, t[1].re, t[2].re);
+    let (dtx, dty) = (t[0].eps, t[1].eps);
+    (tx * dty - ty * dtx) / (2.0 * PI * (1.0 + tz))
+}
+
+fn dual_loop(b: f64, z3m1: f64) -> EndLoop<Dual64> {
+    EndLoop::new(F.into(), KB.into(), m3(b).into(), z3m1.into()).unwrap()
+}
+
+#[test]
+fn writhe_deficit_and_energy_match_quadrature() {
+    // Finite loops: integrate over the whole loop. Homoclinic: over |βs/λ| ≤ 40, where the integrands
+    // (∝ sech²) have decayed below 1e-34.
+    for &(b, z3m1) in &[(1.5, 1e-3), (1.2, 0.2), (0.6, 0.05), (1.9, 1.0), (1.0, 1e-6), (1.6, 0.0), (0.3, 0.0)]
+    {
+        let l = EndLoop::new(F, KB, m3(b), z3m1).unwrap();
+        let ld = dual_loop(b, z3m1);
+        let half = l.half_length_nm().unwrap_or(40.0 * l.lambda_nm() / l.beta());
+        let panels = (2.0 * half / 2.0).ceil() as usize;
+        let deficit = integrate(|s| 1.0 - l.z_prime(s).unwrap(), -half, half, panels);
+        let energy = integrate(|s| 0.5 * KB * l.curvature(s).unwrap().powi(2), -half, half, panels);
+        let writhe = integrate(|s| writhe_density(&ld, s), -half, half, panels);
+        let (d0, e0, w0) = (l.extension_deficit_nm(), l.bending_energy_pn_nm(), l.writhe());
+        let rel = |a: f64, b: f64| ((a - b) / b).abs();
+        println!(
+            "b = {b}, z3-1 = {z3m1:e} ({:?}): deficit {d0:.12} nm (rel {:.1e}), energy {e0:.12} pN nm (rel {:.1e}), \
+             writhe {w0:.14} (rel {:.1e})",
+            l.form(),
+            rel(deficit, d0),
+            rel(energy, e0),
+            rel(writhe, w0)
+        );
+        // 1e-12: quadrature and closed form each carry ~1e-15; the writhe's closed form loses log10(K) digits
+        // to the cancellation between 2Π/(1 + z1) and K.
+        assert!(rel(deficit, d0) < 1e-12, "deficit");
+        assert!(rel(energy, e0) < 1e-12, "energy");
+        assert!(rel(writhe, w0) < 1e-12, "writhe");
+    }
+}
+
+#[test]
+fn homoclinic_closed_forms() {
+    // Model-notes closed forms in the long-rod limit: deficit 4cλ, energy 4cλF, writhe (2/π)arccos(b/2)
+    // = (2/π)arcsin(√((1 − z1)/2)), with c = √(1 − b²/4), z1 = b²/2 − 1.
+    for &b in &[0.2, 1.0, 2f64.sqrt(), 1.9] {
+        let l = EndLoop::homoclinic(F, KB, m3(b)).unwrap();
+        let lambda = (KB / F).sqrt();
+        let c = (1.0 - b * b / 4.0).sqrt();
+        assert_eq!(l.form(), LoopForm::Homoclinic);
+        assert!(l.half_length_nm().is_none());
+        assert!((l.z1() - (b * b / 2.0 - 1.0)).abs() < 1e-15);
+        assert!((l.extension_deficit_nm() / (4.0 * c * lambda) - 1.0).abs() < 1e-15);
+        assert!((l.bending_energy_pn_nm() / (4.0 * c * lambda * F) - 1.0).abs() < 1e-15);
+        let w = 2.0 / PI * (b / 2.0).acos();
+        let w2 = 2.0 / PI * ((1.0 - l.z1()) / 2.0).sqrt().asin();
+        assert!((l.writhe() / w - 1.0).abs() < 1e-14 && (w2 / w - 1.0).abs() < 1e-14);
+    }
+    // b² = 2 (z1 = 0): writhe exactly 1/2.
+    let l = EndLoop::homoclinic(F, KB, m3(2f64.sqrt())).unwrap();
+    assert!((l.writhe() - 0.5).abs() < 1e-15);
+}
+
+#[test]
+fn finite_loop_tends_to_homoclinic() {
+    // As z3 → 1 the finite-length corrections vanish like m1·ln(1/m1): the differences shrink
+    // monotonically, and the automatic switch to the homoclinic form happens once they are below 1e-18.
+    let b = 1.3;
+    let h = EndLoop::homoclinic(F, KB, m3(b)).unwrap();
+    let mut prev = f64::INFINITY;
+    for k in 2..=20 {
+        let eps = 10f64.powi(-k);
+        let l = EndLoop::new(F, KB, m3(b), eps).unwrap();
+        let d = [
+            (l.writhe() - h.writhe()).abs(),
+            (l.extension_deficit_nm() / h.extension_deficit_nm() - 1.0).abs(),
+            (l.bending_energy_pn_nm() / h.bending_energy_pn_nm() - 1.0).abs(),
+        ]
+        .into_iter()
+        .fold(0.0, f64::max);
+        // Round-off floor: the finite writhe's closed form cancels 2Π/(1 + z1) against K ≈ ln(4/√m1), losing
+        // log10(K) digits, so differences below ~4e-16·(1 + K) are noise.
+        let k = 0.5 * (16.0 * (1.0 - l.z1() + eps) / eps).ln();
+        let floor = 4e-16 * (1.0 + k);
+        assert!(d <= prev + floor, "not converging at z3-1 = {eps:e}: {d:e} > {prev:e}");
+        // bound: corrections are O(m1·(K + 1)) with m1 ≈ ε/(1 − z1) and K ≤ 25
+        assert!(d < 30.0 * eps + floor, "z3-1 = {eps:e}: difference {d:e}");
+        prev = d;
+    }
+    assert_eq!(EndLoop::new(F, KB, m3(b), 1e-20).unwrap().form(), LoopForm::Homoclinic);
+    assert_eq!(EndLoop::new(F, KB, m3(b), 1e-10).unwrap().form(), LoopForm::Finite);
+}
+
+#[test]
+fn mirror_image_has_opposite_writhe_and_equal_geometry() {
+    // A rod has no handedness: M3 → −M3 mirrors the loop in the x–z plane, P = (X, Y, Z) → (X, −Y, Z).
+    for &(b, z3m1) in &[(1.2, 0.2), (1.6, 0.0)] {
+        let (p, q) = (EndLoop::new(F, KB, m3(b), z3m1).unwrap(), EndLoop::new(F, KB, -m3(b), z3m1).unwrap());
+        assert!((p.writhe() + q.writhe()).abs() < 1e-15);
+        assert!((p.extension_deficit_nm() - q.extension_deficit_nm()).abs() < 1e-13);
+        for s in [0.0, 3.0, -7.5, 12.0] {
+            let (a, c) = (p.position(s).unwrap(), q.position(s).unwrap());
+            assert!(
+                (a[0] - c[0]).abs() < 1e-13 && (a[1] + c[1]).abs() < 1e-13 && (a[2] - c[2]).abs() < 1e-13
+            );
+        }
+    }
+}
+
+#[test]
+fn bad_input_is_a_typed_error_naming_the_argument() {
+    let ok = m3(1.0);
+    let cases: [(f64, f64, f64, f64, &str); 9] = [
+        (f64::NAN, KB, ok, 0.1, "force_pn"),
+        (-1.0, KB, ok, 0.1, "force_pn"),
+        (F, 0.0, ok, 0.1, "kb_pn_nm2"),
+        (F, f64::INFINITY, ok, 0.1, "kb_pn_nm2"),
+        (F, KB, f64::NAN, 0.1, "m3_pn_nm"),
+        (F, KB, 0.0, 0.1, "m3_pn_nm"),
+        (F, KB, m3(2.5), 0.0, "m3_pn_nm"),
+        (F, KB, ok, -1e-3, "z3_minus_1"),
+        (F, KB, ok, f64::NAN, "z3_minus_1"),
+    ];
+    for (f, kb, m, z, name) in cases {
+        let e = EndLoop::new(f, kb, m, z).unwrap_err();
+        assert_eq!(e.argument, name, "{e}");
+    }
+    let l = EndLoop::new(F, KB, ok, 0.1).unwrap();
+    let h = l.half_length_nm().unwrap();
+    assert!(l.position(1.01 * h).is_err());
+    assert!(l.position(f64::NAN).is_err());
+    assert!(l.position(h).is_ok() && l.position(-h).is_ok());
+    // every observable at the loop's end is finite
+    for v in l.position(h).unwrap().iter().chain(l.tangent(h).unwrap().iter()) {
+        assert!(v.is_finite());
+    }
+}
