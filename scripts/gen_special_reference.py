@@ -213,15 +213,29 @@ def cPi_inc(phi, n, m, m1):
 # finite differences (fallback at removable singularities of the analytic formulas)
 # --------------------------------------------------------------------------------------------
 
+def _extra_digits(R):
+    """Extra working digits so that a step proportional to R loses no more than for R = 1."""
+    return max(0, int(-mp.log10(R)) + 1) if R < 1 else 0
+
+
 def fd1(g, x, R):
-    """4th-order central first derivative; R = distance scale to the nearest singularity."""
-    h = R * mpf(10) ** (-(mp.mp.dps // 5))
-    return (-g(x + 2 * h) + 8 * g(x + h) - 8 * g(x - h) + g(x - 2 * h)) / (12 * h)
+    """4th-order central first derivative; R = distance scale to the nearest singularity.
+
+    Truncation error ~ (h/R)^4 = 10^(-4 dps/5), rounding error ~ 10^(-dps) R/h = 10^(-4 dps/5)."""
+    dps = mp.mp.dps
+    with mp.workdps(dps + _extra_digits(R)):
+        h = R * mpf(10) ** (-(dps // 5))
+        r = (-g(x + 2 * h) + 8 * g(x + h) - 8 * g(x - h) + g(x - 2 * h)) / (12 * h)
+    return +r
 
 
 def fd2(g, x, R):
-    h = R * mpf(10) ** (-(mp.mp.dps // 6))
-    return (-g(x + 2 * h) + 16 * g(x + h) - 30 * g(x) + 16 * g(x - h) - g(x - 2 * h)) / (12 * h * h)
+    """4th-order central second derivative, errors ~ 10^(-2 dps/3)."""
+    dps = mp.mp.dps
+    with mp.workdps(dps + 2 * _extra_digits(R)):
+        h = R * mpf(10) ** (-(dps // 6))
+        r = (-g(x + 2 * h) + 16 * g(x + h) - 30 * g(x) + 16 * g(x - h) - g(x - 2 * h)) / (12 * h * h)
+    return +r
 
 
 # --------------------------------------------------------------------------------------------

@@ -33,3 +33,29 @@ pub struct ParameterError {
     /// The valid range, in words, with units.
     pub range: &'static str,
 }
+
+/// A solver failed: it did not converge, or the problem could not be evaluated.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SolveError {
+    /// The iteration limit (or another stop) was reached before the residuals met the tolerance.
+    #[error(
+        "solver did not converge after {iterations} iterations ({reason}): KKT residual {kkt_residual:e}, \
+         constraint residual {constraint_residual:e}"
+    )]
+    NotConverged {
+        /// Iterations used.
+        iterations: u64,
+        /// Last scaled KKT residual ‖∇G + Jᵀλ‖∞ / max(1, ‖∇G‖∞).
+        kkt_residual: f64,
+        /// Last ‖c‖∞.
+        constraint_residual: f64,
+        /// Why it stopped.
+        reason: String,
+    },
+    /// The model could not be evaluated at a trial point (an argument left its domain).
+    #[error(transparent)]
+    Domain(#[from] DomainError),
+    /// A numerical failure inside the solver (singular system, failed line search), with a description.
+    #[error("solver failure: {0}")]
+    Internal(String),
+}

@@ -9,6 +9,7 @@
 //!   num-dual's [`DualNum`](num_dual::DualNum) so that derivatives are exact.
 //! * [`rod`]: closed-form equilibria of the Kirchhoff rod (the localizing end loop).
 //! * [`params`]: validated physical parameters and derived quantities.
+//! * [`solve`]: the constrained minimizer (argmin solver, exact derivatives from num-dual).
 //! * [`plot`]: small SVG line charts for the command line and the examples.
 #![warn(missing_docs)]
 
@@ -16,6 +17,7 @@ pub mod error;
 pub mod params;
 pub mod plot;
 pub mod rod;
+pub mod solve;
 pub mod special;
 
-pub use error::{DomainError, ParameterError};
+pub use error::{DomainError, ParameterError, SolveError};

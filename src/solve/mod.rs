@@ -1,0 +1,7 @@
+//! Solvers.
+//!
+//! * [`sqp`]: a constrained minimizer (sequential quadratic programming with the exact Lagrangian Hessian from
+//!   num-dual, inertia correction and an ℓ1 merit line search), implemented as an argmin [`Solver`](argmin::core::Solver).
+pub mod sqp;
+
+pub use sqp::{minimize, ConstrainedProblem, SqpOptions, SqpReport};
