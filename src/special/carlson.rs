@@ -34,6 +34,21 @@ pub(crate) fn sqrt0<D: DualNum<f64> + Copy>(x: D) -> D {
     }
 }
 
+/// `ln` with the same rescaling as [`sqrt0`] for arguments below 1e-100: ln x = ln(x·2^k) − k·ln 2 exactly, so
+/// that constant tiny arguments do not produce 0·∞ = NaN in the dual parts.
+#[inline]
+pub(crate) fn ln0<D: DualNum<f64> + Copy>(x: D) -> D {
+    let r = x.re();
+    if r > 0.0 && r < 1e-100 {
+        let k = (-r.log2()).floor();
+        let f = 2f64.powi((k / 2.0) as i32);
+        let g = 2f64.powi((k - (k / 2.0).floor()) as i32);
+        (x * f * g).ln() - k * std::f64::consts::LN_2
+    } else {
+        x.ln()
+    }
+}
+
 fn check_nonneg(f: &'static str, name: &'static str, x: f64, range: &'static str) -> Result<(), DomainError> {
     if x.is_finite() && x >= 0.0 {
         Ok(())

@@ -12,7 +12,7 @@
 //!
 //! For |φ| > π/2 the quasi-periodicity F(φ + jπ) = F(φ) + 2jK (likewise E, Π) reduces φ to [−π/2, π/2].
 //! Π is the integral ∫₀^φ dθ / ((1 − n sin²θ) √(1 − m sin²θ)) (A&S / mpmath sign convention for n).
-use super::carlson::{rd, rf, rj};
+use super::carlson::{ln0, rd, rf, rj};
 use crate::error::DomainError;
 use num_dual::DualNum;
 use std::f64::consts::PI;
@@ -41,10 +41,14 @@ fn check_phi(f: &'static str, phi: f64) -> Result<(), DomainError> {
     }
 }
 
-/// Split φ = jπ + r with r ∈ [−π/2, π/2]; returns (j, r).
-fn reduce_phi<D: DualNum<f64> + Copy>(phi: D) -> (f64, D) {
-    let j = (phi.re() / PI).round();
-    (j, phi - j * PI)
+/// Split |φ| = jπ + r with r ∈ (−π/2, π/2]; returns (sign of φ, j, r). The integrals are odd in φ, so the
+/// caller applies the sign; j is chosen so that float(π/2) itself is not reduced (which would turn F(π/2 − δ)
+/// into 2K − F(π/2 + δ − π), a cancellation as m → 1).
+fn reduce_phi<D: DualNum<f64> + Copy>(phi: D) -> (f64, f64, D) {
+    let sign = if phi.re() < 0.0 { -1.0 } else { 1.0 };
+    let a = phi * sign;
+    let j = (a.re() / PI - 0.5).ceil().max(0.0);
+    (sign, j, if j == 0.0 { a } else { a - j * PI })
 }
 
 /// Incomplete integrals from sin φ, cos φ and Δ = √(1 − m sin²φ) for |φ| ≤ π/2 (c ≥ 0). Callers that already
@@ -87,8 +91,28 @@ pub(crate) fn pi_scd<D: DualNum<f64> + Copy>(n: D, s: D, c: D, d: D) -> D {
     s * rf(c2, d2, D::one()) + n * s2 * s * rj(c2, d2, D::one(), -n * s2 + 1.0) / 3.0
 }
 
+/// Below this m1 the logarithmic expansions about m = 1 are used for K and E (A&S 17.3.34, 17.3.36, to m1⁴):
+/// K = Σ a_n m1ⁿ (L − b_n), E = 1 + Σ a_n·2n/(2n − 1)·m1ⁿ (L − b_n + 1/((2n − 1)2n)), L = ln(4/√m1),
+/// a_n = ((2n − 1)!!/(2n)!!)², b_n = Σ_{j≤n} 2/((2j − 1)2j). The first omitted terms, O(m1⁵ ln m1), are below
+/// 1e-19 relative at the threshold, also in the first and second m1-derivatives; above it the Carlson forms'
+/// derivative cancellation (≈ eps/(m1·L)) is below 1e-12. Their dual parts do not overflow as m1 → 1e-300.
+const LOG_EXPANSION_M1: f64 = 1e-4;
+
+/// (a_n, b_n) of the expansions above, n = 0..4 (a_0 = 1, b_0 = 0).
+const LOG_SERIES: [(f64, f64); 5] = [
+    (1.0, 0.0),
+    (0.25, 1.0),
+    (9.0 / 64.0, 7.0 / 6.0),
+    (25.0 / 256.0, 37.0 / 30.0),
+    (1225.0 / 16384.0, 533.0 / 420.0),
+];
+
 /// K from the complementary parameter, unchecked (m1 > 0).
 pub(crate) fn k_comp<D: DualNum<f64> + Copy>(m1: D) -> D {
+    if m1.re() < LOG_EXPANSION_M1 {
+        let l = -ln0(m1) * 0.5 + 4f64.ln();
+        return LOG_SERIES.iter().rev().fold(D::zero(), |acc, &(a, b)| acc * m1 + (l - b) * a);
+    }
     rf(D::zero(), m1, D::one())
 }
 
@@ -96,6 +120,15 @@ pub(crate) fn k_comp<D: DualNum<f64> + Copy>(m1: D) -> D {
 pub(crate) fn e_comp<D: DualNum<f64> + Copy>(m1: D) -> D {
     if m1.re() == 0.0 {
         return D::one() + m1 * 0.0;
+    }
+    if m1.re() < LOG_EXPANSION_M1 {
+        let l = -ln0(m1) * 0.5 + 4f64.ln();
+        let sum = LOG_SERIES[1..].iter().enumerate().rev().fold(D::zero(), |acc, (i, &(a, b))| {
+            let n = (i + 1) as f64;
+            let q = 2.0 * n / (2.0 * n - 1.0);
+            acc * m1 + (l - b + 1.0 / ((2.0 * n - 1.0) * 2.0 * n)) * (a * q)
+        });
+        return sum * m1 + 1.0;
     }
     (m1 / 3.0) * (rd(D::zero(), m1, D::one()) + rd(D::zero(), D::one(), m1))
 }
@@ -105,12 +138,13 @@ pub(crate) fn pi_comp<D: DualNum<f64> + Copy>(n: D, m1: D) -> D {
     rf(D::zero(), m1, D::one()) + n * rj(D::zero(), m1, D::one(), -n + 1.0) / 3.0
 }
 
-/// (s, c, Δ) of a reduced amplitude r ∈ [−π/2, π/2] with Δ² = c² + m1·s² (no cancellation as m → 1).
-fn scd<D: DualNum<f64> + Copy>(r: D, m1: D) -> (D, D, D) {
+/// (s, c, Δ) of a reduced amplitude r ∈ [−π/2, π/2] with Δ² = c² + m1·s² for m > ½ (no cancellation as
+/// m → 1) and Δ² = 1 − m·s² for m ≤ ½ (whose dual parts stay exact as m → 0).
+fn scd<D: DualNum<f64> + Copy>(r: D, m: D, m1: D) -> (D, D, D) {
     let (s, c) = r.sin_cos();
     let c = if c.re() < 0.0 { D::zero() } else { c };
-    let d = (c * c + m1 * s * s).sqrt();
-    (s, c, d)
+    let d2 = if m.re() > 0.5 { c * c + m1 * s * s } else { -m * s * s + 1.0 };
+    (s, c, d2.sqrt())
 }
 
 /// Complete and incomplete Legendre elliptic integrals, as an extension trait on the first argument.
@@ -170,67 +204,76 @@ pub trait Elliptic: DualNum<f64> + Copy {
     /// |φ| < π/2).
     fn ellip_f(self, m: Self) -> Result<Self, DomainError> {
         check_m("ellip_f", m.re())?;
-        self.ellip_f_comp(-m + 1.0)
+        f_impl("ellip_f", self, m, -m + 1.0)
     }
 
     /// F(φ|1 − m1) from the complementary parameter.
     fn ellip_f_comp(self, m1: Self) -> Result<Self, DomainError> {
-        const F: &str = "ellip_f_comp";
-        check_phi(F, self.re())?;
-        check_m1(F, m1.re())?;
-        let (j, r) = reduce_phi(self);
-        let (s, c, d) = scd(r, m1);
-        if d.re() == 0.0 || (j != 0.0 && m1.re() == 0.0) {
-            return Err(DomainError::new(F, "phi", self.re(), "|φ| < π/2 when m = 1 (F diverges)"));
-        }
-        let f = f_scd(s, c, d);
-        Ok(if j == 0.0 { f } else { f + k_comp(m1) * (2.0 * j) })
+        check_m1("ellip_f_comp", m1.re())?;
+        f_impl("ellip_f_comp", self, -m1 + 1.0, m1)
     }
 
     /// Incomplete integral of the second kind E(φ|m) (self = φ, any finite real; m ∈ [0, 1]).
     fn ellip_e_inc(self, m: Self) -> Result<Self, DomainError> {
         check_m("ellip_e_inc", m.re())?;
-        self.ellip_e_inc_comp(-m + 1.0)
+        e_inc_impl("ellip_e_inc", self, m, -m + 1.0)
     }
 
     /// E(φ|1 − m1) from the complementary parameter.
     fn ellip_e_inc_comp(self, m1: Self) -> Result<Self, DomainError> {
-        const F: &str = "ellip_e_inc_comp";
-        check_phi(F, self.re())?;
-        check_m1(F, m1.re())?;
-        let (j, r) = reduce_phi(self);
-        let (s, c, d) = scd(r, m1);
-        let e = e_scd(s, c, d, -m1 + 1.0, m1);
-        Ok(if j == 0.0 { e } else { e + e_comp(m1) * (2.0 * j) })
+        check_m1("ellip_e_inc_comp", m1.re())?;
+        e_inc_impl("ellip_e_inc_comp", self, -m1 + 1.0, m1)
     }
 
     /// Incomplete integral of the third kind Π(n; φ|m) (self = φ; requires n·sin²φ < 1, and n < 1 when
     /// |φ| > π/2; m ∈ [0, 1]).
     fn ellip_pi_inc(self, n: Self, m: Self) -> Result<Self, DomainError> {
         check_m("ellip_pi_inc", m.re())?;
-        self.ellip_pi_inc_comp(n, -m + 1.0)
+        pi_inc_impl("ellip_pi_inc", self, n, m, -m + 1.0)
     }
 
     /// Π(n; φ|1 − m1) from the complementary parameter.
     fn ellip_pi_inc_comp(self, n: Self, m1: Self) -> Result<Self, DomainError> {
-        const F: &str = "ellip_pi_inc_comp";
-        check_phi(F, self.re())?;
-        check_m1(F, m1.re())?;
-        if !n.re().is_finite() {
-            return Err(DomainError::new(F, "n", n.re(), "finite, n·sin²φ < 1"));
-        }
-        let (j, r) = reduce_phi(self);
-        let (s, c, d) = scd(r, m1);
-        let p = 1.0 - n.re() * s.re() * s.re();
-        if p.is_nan() || p <= 0.0 {
-            return Err(DomainError::new(F, "n", n.re(), "n·sin²φ < 1"));
-        }
-        if d.re() == 0.0 || (j != 0.0 && (m1.re() == 0.0 || n.re() >= 1.0)) {
-            return Err(DomainError::new(F, "phi", self.re(), "|φ| < π/2 when m = 1 or n ≥ 1 (Π diverges)"));
-        }
-        let p = pi_scd(n, s, c, d);
-        Ok(if j == 0.0 { p } else { p + pi_comp(n, m1) * (2.0 * j) })
+        check_m1("ellip_pi_inc_comp", m1.re())?;
+        pi_inc_impl("ellip_pi_inc_comp", self, n, -m1 + 1.0, m1)
     }
+}
+
+fn f_impl<D: DualNum<f64> + Copy>(f: &'static str, phi: D, m: D, m1: D) -> Result<D, DomainError> {
+    check_phi(f, phi.re())?;
+    let (sign, j, r) = reduce_phi(phi);
+    let (s, c, d) = scd(r, m, m1);
+    if d.re() == 0.0 || (j != 0.0 && m1.re() == 0.0) {
+        return Err(DomainError::new(f, "phi", phi.re(), "|φ| < π/2 when m = 1 (F diverges)"));
+    }
+    let v = f_scd(s, c, d);
+    Ok((if j == 0.0 { v } else { v + k_comp(m1) * (2.0 * j) }) * sign)
+}
+
+fn e_inc_impl<D: DualNum<f64> + Copy>(f: &'static str, phi: D, m: D, m1: D) -> Result<D, DomainError> {
+    check_phi(f, phi.re())?;
+    let (sign, j, r) = reduce_phi(phi);
+    let (s, c, d) = scd(r, m, m1);
+    let v = e_scd(s, c, d, m, m1);
+    Ok((if j == 0.0 { v } else { v + e_comp(m1) * (2.0 * j) }) * sign)
+}
+
+fn pi_inc_impl<D: DualNum<f64> + Copy>(f: &'static str, phi: D, n: D, m: D, m1: D) -> Result<D, DomainError> {
+    check_phi(f, phi.re())?;
+    if !n.re().is_finite() {
+        return Err(DomainError::new(f, "n", n.re(), "finite, n·sin²φ < 1"));
+    }
+    let (sign, j, r) = reduce_phi(phi);
+    let (s, c, d) = scd(r, m, m1);
+    let p = 1.0 - n.re() * s.re() * s.re();
+    if p.is_nan() || p <= 0.0 {
+        return Err(DomainError::new(f, "n", n.re(), "n·sin²φ < 1"));
+    }
+    if d.re() == 0.0 || (j != 0.0 && (m1.re() == 0.0 || n.re() >= 1.0)) {
+        return Err(DomainError::new(f, "phi", phi.re(), "|φ| < π/2 when m = 1 or n ≥ 1 (Π diverges)"));
+    }
+    let v = pi_scd(n, s, c, d);
+    Ok((if j == 0.0 { v } else { v + pi_comp(n, m1) * (2.0 * j) }) * sign)
 }
 
 impl<D: DualNum<f64> + Copy> Elliptic for D {}

@@ -31,27 +31,68 @@ const CA: f64 = 3e-10;
 /// AGM steps needed from (1, √m1): ≈ log2(ln(1/m1)) + 5 ≈ 15 at m1 = 1e-300; 40 is a hard bound.
 const MAX_AGM: usize = 40;
 
+/// Below this |u| the Maclaurin series is used. The series converge for |u| < K(m1) ≥ π/2, so the first omitted
+/// terms (u¹³, u¹²) are below (0.05/(π/2))¹² ≈ 1e-18 relative to the leading ones, also for ∂/∂m (which
+/// starts at u³ for sn, u⁴ for cn); Landen's dual parts in m cancel like eps/u² at small u (4e-14 at 0.05).
+const MACLAURIN_U: f64 = 0.05;
+
+/// Maclaurin series of sn, cn, dn in u to u¹¹/u¹⁰ (DLMF 22.10.1–3 and the classical higher coefficients;
+/// they follow from the ODE sn′ = cn·dn, cn′ = −sn·dn, dn′ = −m·sn·cn, checked against the AGM in the tests).
+fn maclaurin<D: DualNum<f64> + Copy>(u: D, m: D) -> Jacobi<D> {
+    let u2 = u * u;
+    let m2 = m * m;
+    let m3 = m2 * m;
+    let m4 = m2 * m2;
+    let sn_c = [
+        D::one(),
+        -(m + 1.0) / 6.0,
+        (m * 14.0 + m2 + 1.0) / 120.0,
+        -(m * 135.0 + m2 * 135.0 + m3 + 1.0) / 5040.0,
+        (m * 1228.0 + m2 * 5478.0 + m3 * 1228.0 + m4 + 1.0) / 362880.0,
+        -(m * 11069.0 + m2 * 165826.0 + m3 * 165826.0 + m4 * 11069.0 + m4 * m + 1.0) / 39916800.0,
+    ];
+    let cn_c = [
+        D::one(),
+        D::from(-0.5),
+        (m * 4.0 + 1.0) / 24.0,
+        -(m * 44.0 + m2 * 16.0 + 1.0) / 720.0,
+        (m * 408.0 + m2 * 912.0 + m3 * 64.0 + 1.0) / 40320.0,
+        -(m * 3688.0 + m2 * 30768.0 + m3 * 15808.0 + m4 * 256.0 + 1.0) / 3628800.0,
+    ];
+    let dn_c = [
+        D::one(),
+        -m * 0.5,
+        m * (m + 4.0) / 24.0,
+        -m * (m * 44.0 + m2 + 16.0) / 720.0,
+        m * (m * 912.0 + m2 * 408.0 + m3 + 64.0) / 40320.0,
+        -m * (m * 15808.0 + m2 * 30768.0 + m3 * 3688.0 + m4 + 256.0) / 3628800.0,
+    ];
+    let horner = |c: &[D; 6]| c.iter().rev().fold(D::zero(), |acc, &ci| acc * u2 + ci);
+    Jacobi { sn: u * horner(&sn_c), cn: horner(&cn_c), dn: horner(&dn_c) }
+}
+
 /// Descending Landen transformation in sn form (DLMF 22.7.1–3) for |u| < 1: every step is a ratio of sums
 /// of positive terms (1 − k·sn² ≥ 0.29 there), so values and all dual parts stay accurate; the Gauss/cot form
 /// below loses derivative accuracy as u → 0, where cot(u·AGM) grows. The moduli follow
 /// k_{n+1} = k_n²/(1 + k_n′)², k′_{n+1} = 2√k_n′/(1 + k_n′); at the bottom (k < 1e-5) the first-order
 /// expansion in k² (DLMF 22.10.1–3) leaves an O(k⁴) < 1e-20 error.
 fn landen<D: DualNum<f64> + Copy>(u: D, m: D, m1: D) -> Jacobi<D> {
+    // k² is carried (k_0² = m exactly), not k, so that no √m with a singular derivative at m = 0 appears.
     let mut ks = [D::zero(); MAX_AGM];
-    let (mut k, mut kp) = (sqrt0(m), sqrt0(m1));
+    let (mut k2, mut kp) = (m, sqrt0(m1));
     let mut v = u;
     let mut n = 0;
-    while k.re() > 1e-5 && n < MAX_AGM {
-        let next = k * k / ((kp + 1.0) * (kp + 1.0));
+    while k2.re() > 1e-10 && n < MAX_AGM {
+        let k = k2 / ((kp + 1.0) * (kp + 1.0)); // k_{n+1} = k_n²/(1 + k_n′)²
         kp = sqrt0(kp) * 2.0 / (kp + 1.0);
-        k = next;
+        k2 = k * k;
         ks[n] = k;
         v /= k + 1.0;
         n += 1;
     }
     let (sv, cv) = v.sin_cos();
-    let w = (v - sv * cv) * k * k * 0.25;
-    let (mut s, mut c, mut d) = (sv - w * cv, cv + w * sv, -k * k * sv * sv * 0.5 + 1.0);
+    let w = (v - sv * cv) * k2 * 0.25;
+    let (mut s, mut c, mut d) = (sv - w * cv, cv + w * sv, -k2 * sv * sv * 0.5 + 1.0);
     for &ki in ks[..n].iter().rev() {
         let ks2 = ki * s * s;
         let den = ks2 + 1.0;
@@ -74,29 +115,33 @@ fn core<D: DualNum<f64> + Copy>(u: D, m: D, m1: D) -> Jacobi<D> {
         let w2 = (u.sinh() * u.cosh() + u) * m1 * 0.25;
         return Jacobi { sn: t - w * sech * sech, cn: sech + w * t * sech, dn: sech + w2 * t * sech };
     }
+    if u.re().abs() < MACLAURIN_U {
+        return maclaurin(u, m);
+    }
     if u.re().abs() < 1.0 {
         return landen(u, m, m1);
     }
     // AGM a_{i+1} = (a_i + b_i)/2, b_{i+1} = √(a_i b_i), a_0 = 1, b_0 = √m1; the differences
-    // a_i − b_i = c_i²/(2a_{i+1}) with c_0 = √m, c_{i+1} = c_i²/(4a_{i+1}) are formed without cancellation.
+    // a_i − b_i = c_i²/(2a_{i+1}) with c_0² = m, c_{i+1}² = (a_i − b_i)²/4 are formed without cancellation
+    // (and without √m, whose derivative is singular at m = 0).
     let mut em = [D::zero(); MAX_AGM];
     let mut en = [D::zero(); MAX_AGM];
     let mut diff = [D::zero(); MAX_AGM];
     let mut a = D::one();
     let mut b = sqrt0(m1);
-    let mut cc = sqrt0(m);
+    let mut c2 = m;
     let mut l = 0;
     for i in 0..MAX_AGM {
         l = i;
         em[i] = a;
         en[i] = b;
         let next = (a + b) * 0.5;
-        diff[i] = cc * cc / (next * 2.0);
+        diff[i] = c2 / (next * 2.0);
         if diff[i].re() <= CA * a.re() {
             a = next;
             break;
         }
-        cc = diff[i] * 0.5;
+        c2 = diff[i] * diff[i] * 0.25;
         b = sqrt0(a * b);
         a = next;
     }
@@ -119,8 +164,9 @@ fn core<D: DualNum<f64> + Copy>(u: D, m: D, m1: D) -> Jacobi<D> {
     let r = (c * c + 1.0).sqrt().recip();
     let sn = if s.re() >= 0.0 { r } else { -r };
     let cn = c * sn;
-    // dn² = m1 + m·cn²: a sum of non-negative terms, so dn is as accurate as cn and dn ≥ |cn|.
-    Jacobi { sn, cn, dn: sqrt0(m1 + m * cn * cn) }
+    // dn² = m1 + m·cn² (m > ½) or 1 − m·sn² (m ≤ ½): without cancellation in the value or in the dual parts.
+    let dn = if m.re() > 0.5 { sqrt0(m1 + m * cn * cn) } else { (-m * sn * sn + 1.0).sqrt() };
+    Jacobi { sn, cn, dn }
 }
 
 /// sn, cn, dn for |u| ≤ K using the reflection about K/2 (u ≥ 0 assumed).
@@ -175,7 +221,12 @@ fn am_impl<D: DualNum<f64> + Copy>(u: D, m: D, m1: D) -> D {
     let (j, r, k) = reduce(u, m1);
     let neg = r.re() < 0.0;
     let q = quarter(if neg { -r } else { r }, m, m1, k);
-    let a = q.sn.atan2(q.cn);
+    // am ∈ [0, π/2] here (sn, cn ≥ 0); num-dual's atan2 differentiates y/x and is NaN at cn = 0.
+    let a = if q.sn.re() <= q.cn.re() {
+        (q.sn / q.cn).atan()
+    } else {
+        -(q.cn / q.sn).atan() + std::f64::consts::FRAC_PI_2
+    };
     let a = if neg { -a } else { a };
     a + j * PI
 }
