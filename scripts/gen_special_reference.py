@@ -5,6 +5,8 @@ Writes ``tests/data/special_reference.csv`` (read by ``tests/special_accuracy.rs
 Run as ``python3 scripts/gen_special_reference.py`` (Python >= 3.9, ``pip install mpmath``;
 optionally ``pip install gmpy2``, which mpmath then uses as its backend: ~2x faster, same output).
 The rows are computed in a process pool (ordered map, so the output does not depend on it).
+Run time on 2 cores: ~3.5 min with gmpy2, ~5-6 min with mpmath's pure-Python backend, of which
+~40-80 s is the self-check of the formulas (``--skip-selfcheck`` skips it, for development only).
 Deterministic: all random inputs come from ``random.Random(SEED)``; the output is byte-identical
 from run to run.
 
@@ -21,7 +23,7 @@ Columns
   ``d2a``: second partial derivative w.r.t. a (empty where not provided). For the ``*_comp``
   entry points the derivative w.r.t. the complementary parameter m1 is d/dm1 = -d/dm.
   Derivatives are filled for a random ~45 % of the rows of every function (and left empty
-  where they would overflow a double or are infinite).
+  where they are infinite, subnormal, or larger than 1e300 in magnitude).
 * ``cond``: the relative condition number of the value w.r.t. its inputs,
   ``kappa = |a f_a / f| + |b f_b / f| + |c f_c / f|`` (partials from the analytic formulas below,
   evaluated in mpmath), always filled. ``0`` means f = 0 exactly (the test then uses an
@@ -476,11 +478,14 @@ def f64(x):
 
 
 def fmt_val(x):
+    """repr of the nearest double; empty where that is not a normal double or exceeds 1e300 (a derivative
+    that close to the overflow threshold cannot be expected from f64 arithmetic: its intermediate
+    products overflow)."""
     if x is None:
         return ""
     f = f64(x)
-    if math.isinf(f) or math.isnan(f) or (f != 0 and abs(f) < 2.2250738585072014e-308):
-        return ""  # not representable as a normal double: leave the column empty
+    if math.isinf(f) or math.isnan(f) or (f != 0 and abs(f) < 2.2250738585072014e-308) or abs(f) > 1e300:
+        return ""
     return repr(f)
 
 
@@ -726,7 +731,6 @@ def compute_group(func, a, b, c, want_deriv):
                     ref = chk[name]
                     for x, y in zip([v[0]] + v[1] + [v[2]], [ref[0]] + ref[1] + [ref[2]]):
                         if not rel_agree(x, y, mpf(10) ** -30):
-                            # cn/dn near a zero: compare absolutely on the scale of the derivative
                             raise RuntimeError("Jacobi routes disagree at %s u=%r b=%r: %s vs %s"
                                                % (name, a, b, mp.nstr(x, 40), mp.nstr(y, 40)))
     out = []
@@ -801,7 +805,7 @@ def selfcheck():
         q = mp.quad(lambda t: 1 / ((1 - n * mp.sin(t) ** 2) * mp.sqrt(1 - m * mp.sin(t) ** 2)),
                     [0, mp.pi / 2, phi])
         assert rel_agree(q, cPi_inc(phi, n, m, m1), mpf(10) ** -30)
-        # Legendre relation at tiny m1, exact parameters
+    # Legendre relation and the AGM form of K at m1 = 1e-300, exact parameters
     with mp.workdps(row_dps(1e-300, True)):
         m1 = mpf(1e-300)
         m = 1 - m1
@@ -811,8 +815,6 @@ def selfcheck():
         assert rel_agree(cK(m, m1), mp.pi / (2 * mp.agm(1, mp.sqrt(m1))), mpf(10) ** -100)
     # analytic derivatives vs finite differences (both at high precision)
     with mp.workdps(120):
-        h = mpf(10) ** -30
-
         def num(func, ins, i):
             def g(x):
                 z = list(ins)
@@ -881,7 +883,7 @@ def selfcheck():
                 for name in JACOBI_NAMES:
                     assert rel_agree(r0[name][0], r1[name][0], mpf(10) ** -55)
                     assert rel_agree(r0[name][1][1], (r1[name][0] - r0[name][0]) / hh, mpf(10) ** -50), name
-        # reflection vs direct at tiny m1 near K
+    # reflection vs direct AGM at tiny m1, and the exact values at u = K/2
     with mp.workdps(row_dps(1e-200, True)):
         m1 = mpf(1e-200)
         m = 1 - m1

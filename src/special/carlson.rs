@@ -66,8 +66,9 @@ fn check_pos(f: &'static str, name: &'static str, x: f64, range: &'static str) -
 }
 
 /// R_C(1, 1 + e) = atan(√e)/√e (e > 0), atanh(√−e)/√−e (−1 < e < 0), with its Taylor series near e = 0
-/// (so that the derivatives stay exact at e = 0).
-fn rc1<D: DualNum<f64> + Copy>(e: D) -> D {
+/// (so that the derivatives stay exact at e = 0). `one_plus_e` is 1 + e formed without cancellation by the
+/// caller; for e < 0, atanh(s)/s = ln((1 + s)/√(1 + e))/s, which stays finite and accurate as e → −1.
+fn rc1<D: DualNum<f64> + Copy>(e: D, one_plus_e: D) -> D {
     let er = e.re();
     if er.abs() < 1e-3 {
         // Σ (−e)^k/(2k+1), k ≤ 9: remainder < 1e-30.
@@ -81,7 +82,7 @@ fn rc1<D: DualNum<f64> + Copy>(e: D) -> D {
         s.atan() / s
     } else {
         let s = (-e).sqrt();
-        s.atanh() / s
+        ((s + 1.0) / sqrt0(one_plus_e)).ln() / s
     }
 }
 
@@ -125,6 +126,11 @@ pub trait Carlson: DualNum<f64> + Copy {
         if zeros > 1 {
             return Err(DomainError::new(F, "x, y, z", 0.0, R));
         }
+        // With p ≫ x, y, z the duplication no longer narrows the spread (λ ≪ p), so its stopping test is not
+        // reached within the step bound: outside this range the algorithm is not accurate.
+        if p.re() > 1e30 * self.re().max(y.re()).max(z.re()) {
+            return Err(DomainError::new(F, "p", p.re(), "p ≤ 1e30·max(x, y, z)"));
+        }
         Ok(rj(self, y, z, p))
     }
 
@@ -142,14 +148,30 @@ impl<D: DualNum<f64> + Copy> Carlson for D {}
 /// R_C without checks (x ≥ 0, y > 0): R_C(x, y) = R_C(1, y/x)/√x, R_C(0, y) = π/(2√y).
 pub(crate) fn rc<D: DualNum<f64> + Copy>(x: D, y: D) -> D {
     if x.re() == 0.0 {
-        return y.sqrt().recip() * std::f64::consts::FRAC_PI_2;
+        return sqrt0(y).recip() * std::f64::consts::FRAC_PI_2;
     }
-    rc1((y - x) / x) / x.sqrt()
+    rc1((y - x) / x, y / x) / sqrt0(x)
 }
+
+/// Arguments above this are rescaled by homogeneity (R_F is of degree −1/2, R_D and R_J of degree −3/2), so that
+/// no product of arguments in the duplication overflows.
+const RESCALE_ABOVE: f64 = 1e60;
 
 /// R_F without checks.
 pub(crate) fn rf<D: DualNum<f64> + Copy>(x0: D, y0: D, z0: D) -> D {
+    let big = x0.re().max(y0.re()).max(z0.re());
+    if big > RESCALE_ABOVE {
+        return rf_roots(x0 / big, y0 / big, z0 / big, None) / big.sqrt();
+    }
+    rf_roots(x0, y0, z0, None)
+}
+
+/// R_F with the square roots of the arguments supplied for the first duplication step. When an argument is
+/// a square (cos²φ, cn², dn²) its root is known exactly; taking √ of the square instead would put the
+/// singular derivatives of √x at x → 0 into the dual parts (second derivatives cancel like 1/x there).
+pub(crate) fn rf_roots<D: DualNum<f64> + Copy>(x0: D, y0: D, z0: D, roots: Option<(D, D, D)>) -> D {
     let (mut x, mut y, mut z) = (x0, y0, z0);
+    let mut roots = roots;
     let a0 = (x + y + z) / 3.0;
     let q = (3.0 * TOL).powf(-1.0 / 6.0)
         * (a0.re() - x.re()).abs().max((a0.re() - y.re()).abs()).max((a0.re() - z.re()).abs());
@@ -159,7 +181,7 @@ pub(crate) fn rf<D: DualNum<f64> + Copy>(x0: D, y0: D, z0: D) -> D {
         if fac * q < a.re().abs() {
             break;
         }
-        let (sx, sy, sz) = (sqrt0(x), sqrt0(y), sqrt0(z));
+        let (sx, sy, sz) = roots.take().unwrap_or_else(|| (sqrt0(x), sqrt0(y), sqrt0(z)));
         let lam = sx * sy + sy * sz + sz * sx;
         a = (a + lam) * 0.25;
         x = (x + lam) * 0.25;
@@ -186,7 +208,17 @@ fn rdj_series<D: DualNum<f64> + Copy>(e2: D, e3: D, e4: D, e5: D) -> D {
 
 /// R_D without checks.
 pub(crate) fn rd<D: DualNum<f64> + Copy>(x0: D, y0: D, z0: D) -> D {
+    let big = x0.re().max(y0.re()).max(z0.re());
+    if big > RESCALE_ABOVE {
+        return rd_roots(x0 / big, y0 / big, z0 / big, None) / (big * big.sqrt());
+    }
+    rd_roots(x0, y0, z0, None)
+}
+
+/// R_D with known square roots for the first step (see [`rf_roots`]).
+pub(crate) fn rd_roots<D: DualNum<f64> + Copy>(x0: D, y0: D, z0: D, roots: Option<(D, D, D)>) -> D {
     let (mut x, mut y, mut z) = (x0, y0, z0);
+    let mut roots = roots;
     let a0 = (x + y + z * 3.0) / 5.0;
     let q = (TOL / 4.0).powf(-1.0 / 6.0)
         * (a0.re() - x.re()).abs().max((a0.re() - y.re()).abs()).max((a0.re() - z.re()).abs());
@@ -197,7 +229,7 @@ pub(crate) fn rd<D: DualNum<f64> + Copy>(x0: D, y0: D, z0: D) -> D {
         if fac * q < a.re().abs() {
             break;
         }
-        let (sx, sy, sz) = (sqrt0(x), sqrt0(y), sqrt0(z));
+        let (sx, sy, sz) = roots.take().unwrap_or_else(|| (sqrt0(x), sqrt0(y), sqrt0(z)));
         let lam = sx * sy + sy * sz + sz * sx;
         sum += (sz * (z + lam)).recip() * fac;
         a = (a + lam) * 0.25;
@@ -220,9 +252,18 @@ pub(crate) fn rd<D: DualNum<f64> + Copy>(x0: D, y0: D, z0: D) -> D {
 
 /// R_J without checks (p > 0).
 pub(crate) fn rj<D: DualNum<f64> + Copy>(x0: D, y0: D, z0: D, p0: D) -> D {
+    let big = x0.re().max(y0.re()).max(z0.re()).max(p0.re());
+    if big > RESCALE_ABOVE {
+        return rj_roots(x0 / big, y0 / big, z0 / big, p0 / big, None) / (big * big.sqrt());
+    }
+    rj_roots(x0, y0, z0, p0, None)
+}
+
+/// R_J with known square roots of x, y, z for the first step (see [`rf_roots`]).
+pub(crate) fn rj_roots<D: DualNum<f64> + Copy>(x0: D, y0: D, z0: D, p0: D, roots: Option<(D, D, D)>) -> D {
     let (mut x, mut y, mut z, mut p) = (x0, y0, z0, p0);
+    let mut roots = roots;
     let a0 = (x + y + z + p * 2.0) / 5.0;
-    let delta = (p - x) * (p - y) * (p - z);
     let q = (TOL / 4.0).powf(-1.0 / 6.0)
         * (a0.re() - x.re())
             .abs()
@@ -236,11 +277,14 @@ pub(crate) fn rj<D: DualNum<f64> + Copy>(x0: D, y0: D, z0: D, p0: D) -> D {
         if fac * q < a.re().abs() {
             break;
         }
-        let (sx, sy, sz, sp) = (sqrt0(x), sqrt0(y), sqrt0(z), p.sqrt());
+        // The R_C(α, β) form of the duplication (Carlson 1979; Numerical Recipes' rj): α and β are sums and
+        // products of positive terms, so nothing cancels as p → 0 (the 1995 form's R_C(1, 1 + δ/d²) does).
+        let (sx, sy, sz) = roots.take().unwrap_or_else(|| (sqrt0(x), sqrt0(y), sqrt0(z)));
         let lam = sx * sy + sy * sz + sz * sx;
-        let d = (sp + sx) * (sp + sy) * (sp + sz);
-        let e = delta * (fac * fac * fac) / (d * d);
-        sum += rc1(e) / d * fac;
+        let al = p * (sx + sy + sz) + sx * sy * sz;
+        let alpha = al * al;
+        let beta = p * (p + lam) * (p + lam);
+        sum += rc(alpha, beta) * fac;
         a = (a + lam) * 0.25;
         x = (x + lam) * 0.25;
         y = (y + lam) * 0.25;
@@ -258,7 +302,7 @@ pub(crate) fn rj<D: DualNum<f64> + Copy>(x0: D, y0: D, z0: D, p0: D) -> D {
     let e3 = xyz + e2 * pp * 2.0 + p2 * pp * 4.0;
     let e4 = (xyz * 2.0 + e2 * pp + p2 * pp * 3.0) * pp;
     let e5 = xyz * p2;
-    rdj_series(e2, e3, e4, e5) * fac / (a * a.sqrt()) + sum * 6.0
+    rdj_series(e2, e3, e4, e5) * fac / (a * a.sqrt()) + sum * 3.0
 }
 
 #[cfg(test)]

@@ -12,7 +12,7 @@
 //!
 //! For |φ| > π/2 the quasi-periodicity F(φ + jπ) = F(φ) + 2jK (likewise E, Π) reduces φ to [−π/2, π/2].
 //! Π is the integral ∫₀^φ dθ / ((1 − n sin²θ) √(1 − m sin²θ)) (A&S / mpmath sign convention for n).
-use super::carlson::{ln0, rd, rf, rj};
+use super::carlson::{ln0, rd, rd_roots, rf, rf_roots, rj, rj_roots};
 use crate::error::DomainError;
 use num_dual::DualNum;
 use std::f64::consts::PI;
@@ -57,7 +57,7 @@ pub(crate) fn f_scd<D: DualNum<f64> + Copy>(s: D, c: D, d: D) -> D {
     if s.re() == 0.0 {
         return s; // F = s + O(s³); exact through the dual part at s = 0
     }
-    s * rf(c * c, d * d, D::one())
+    s * rf_roots(c * c, d * d, D::one(), Some((c, d, D::one())))
 }
 
 /// E(φ|m) from sin, cos, Δ and the parameter pair (m, m1); see the module documentation for the two forms.
@@ -67,8 +67,10 @@ pub(crate) fn e_scd<D: DualNum<f64> + Copy>(s: D, c: D, d: D, m: D, m1: D) -> D 
     }
     let (c2, d2) = (c * c, d * d);
     let s3 = s * s * s;
+    let one = D::one();
+    let roots = Some((c, d, one));
     if m.re() <= 0.5 {
-        s * rf(c2, d2, D::one()) - m * s3 * rd(c2, d2, D::one()) / 3.0
+        s * rf_roots(c2, d2, one, roots) - m * s3 * rd_roots(c2, d2, one, roots) / 3.0
     } else if c.re() == 0.0 || d.re() == 0.0 {
         // φ = ±π/2: the complete integral, sign of s.
         let e = (m1 / 3.0) * (rd(D::zero(), m1, D::one()) + rd(D::zero(), D::one(), m1));
@@ -78,7 +80,9 @@ pub(crate) fn e_scd<D: DualNum<f64> + Copy>(s: D, c: D, d: D, m: D, m1: D) -> D 
             e
         }
     } else {
-        m1 * s * rf(c2, d2, D::one()) + m * m1 * s3 * rd(c2, D::one(), d2) / 3.0 + m * s * c / d
+        m1 * s * rf_roots(c2, d2, one, roots)
+            + m * m1 * s3 * rd_roots(c2, one, d2, Some((c, one, d))) / 3.0
+            + m * s * c / d
     }
 }
 
@@ -88,23 +92,27 @@ pub(crate) fn pi_scd<D: DualNum<f64> + Copy>(n: D, s: D, c: D, d: D) -> D {
         return s;
     }
     let (c2, d2, s2) = (c * c, d * d, s * s);
-    s * rf(c2, d2, D::one()) + n * s2 * s * rj(c2, d2, D::one(), -n * s2 + 1.0) / 3.0
+    let roots = Some((c, d, D::one()));
+    s * rf_roots(c2, d2, D::one(), roots)
+        + n * s2 * s * rj_roots(c2, d2, D::one(), -n * s2 + 1.0, roots) / 3.0
 }
 
-/// Below this m1 the logarithmic expansions about m = 1 are used for K and E (A&S 17.3.34, 17.3.36, to m1⁴):
+/// Below this m1 the logarithmic expansions about m = 1 are used for K and E (A&S 17.3.34, 17.3.36, to m1⁶):
 /// K = Σ a_n m1ⁿ (L − b_n), E = 1 + Σ a_n·2n/(2n − 1)·m1ⁿ (L − b_n + 1/((2n − 1)2n)), L = ln(4/√m1),
-/// a_n = ((2n − 1)!!/(2n)!!)², b_n = Σ_{j≤n} 2/((2j − 1)2j). The first omitted terms, O(m1⁵ ln m1), are below
+/// a_n = ((2n − 1)!!/(2n)!!)², b_n = Σ_{j≤n} 2/((2j − 1)2j). The first omitted terms, O(m1⁷ ln m1), are below
 /// 1e-19 relative at the threshold, also in the first and second m1-derivatives; above it the Carlson forms'
-/// derivative cancellation (≈ eps/(m1·L)) is below 1e-12. Their dual parts do not overflow as m1 → 1e-300.
-const LOG_EXPANSION_M1: f64 = 1e-4;
+/// derivative cancellation (≈ eps/(m1·L)) is below 3e-14. Their dual parts do not overflow as m1 → 1e-300.
+const LOG_EXPANSION_M1: f64 = 1e-3;
 
-/// (a_n, b_n) of the expansions above, n = 0..4 (a_0 = 1, b_0 = 0).
-const LOG_SERIES: [(f64, f64); 5] = [
+/// (a_n, b_n) of the expansions above, n = 0..6 (a_0 = 1, b_0 = 0).
+const LOG_SERIES: [(f64, f64); 7] = [
     (1.0, 0.0),
     (0.25, 1.0),
     (9.0 / 64.0, 7.0 / 6.0),
     (25.0 / 256.0, 37.0 / 30.0),
     (1225.0 / 16384.0, 533.0 / 420.0),
+    (3969.0 / 65536.0, 1627.0 / 1260.0),
+    (53361.0 / 1048576.0, 18107.0 / 13860.0),
 ];
 
 /// K from the complementary parameter, unchecked (m1 > 0).
@@ -194,8 +202,8 @@ pub trait Elliptic: DualNum<f64> + Copy {
         if m1.re() == 0.0 {
             return Err(DomainError::new("ellip_pi_comp", "m1", 0.0, "(0, 1] (Π diverges at m1 = 0)"));
         }
-        if self.re().is_nan() || self.re() >= 1.0 {
-            return Err(DomainError::new("ellip_pi_comp", "n", self.re(), "(−∞, 1)"));
+        if !self.re().is_finite() || self.re() >= 1.0 {
+            return Err(DomainError::new("ellip_pi_comp", "n", self.re(), "(−∞, 1), finite"));
         }
         Ok(pi_comp(self, m1))
     }

@@ -1,15 +1,16 @@
 //! Jacobi elliptic functions sn, cn, dn and the amplitude am in the parameter m = k² (DLMF §22.2).
 //!
-//! Algorithm: the descending Gauss (Landen) transformation driven by the complementary parameter m1 = 1 − m
-//! (R. Bulirsch, "Numerical calculation of elliptic integrals and elliptic functions", Numer. Math. 7 (1965);
-//! the form of Numerical Recipes' `sncndn`), which works with the ratio cn/sn and so keeps relative accuracy
-//! as m → 1. For |u| > K/2 the quarter-period reflection (DLMF 22.4.iii, v = K − u)
-//! sn(u) = cn(v)/dn(v), cn(u) = k′·sn(v)/dn(v), dn(u) = k′/dn(v), k′ = √m1
-//! keeps cn and dn relatively accurate near u = K, where they become small. Arguments outside [−K, K] are
-//! reduced with the half-period 2K (sn, cn change sign). For |u| < 1 the descending Landen transformation in
-//! sn form is used instead (stable derivatives as u → 0). At m1 = 0 the functions are tanh, sech, sech plus
-//! their first-order terms in m1 (DLMF 22.10.ii), so that ∂/∂m is exact there too.
-use super::carlson::sqrt0;
+//! Algorithms, chosen so that the dual parts (all derivative orders, in u and in m) are as accurate as the
+//! values:
+//! * |u| < 0.05: the Maclaurin series in u to u¹¹;
+//! * m ≥ ½: the Jacobi imaginary transformation to the small parameter m1 with a descending Landen
+//!   transformation at imaginary argument (no √m1 anywhere, so ∂/∂m1 stays accurate as m1 → 0 and
+//!   cn, dn keep relative accuracy up to u = K);
+//! * m < ½: the descending Landen transformation in sn form, with the quarter-period reflection above K/2.
+//!
+//! Arguments outside [−K, K] are reduced with the half-period 2K (sn, cn change sign). At m1 = 0 the functions
+//! are tanh, sech, sech plus their first-order terms in m1 (A&S 16.15), so that ∂/∂m is exact there too.
+use super::carlson::{ln0, sqrt0};
 use super::elliptic::k_comp;
 use crate::error::DomainError;
 use num_dual::DualNum;
@@ -26,10 +27,8 @@ pub struct Jacobi<D> {
     pub dn: D,
 }
 
-/// Stop the AGM when |a − b| ≤ CA·a: the next step's error is ≈ CA²/8 ≈ 1e-20 relative.
-const CA: f64 = 3e-10;
-/// AGM steps needed from (1, √m1): ≈ log2(ln(1/m1)) + 5 ≈ 15 at m1 = 1e-300; 40 is a hard bound.
-const MAX_AGM: usize = 40;
+/// Bound on Landen steps: each squares the modulus (k_{n+1} ≈ k_n²/4), so 40 steps are far more than needed.
+const MAX_LANDEN: usize = 40;
 
 /// Below this |u| the Maclaurin series is used. The series converge for |u| < K(m1) ≥ π/2, so the first omitted
 /// terms (u¹³, u¹²) are below (0.05/(π/2))¹² ≈ 1e-18 relative to the leading ones, also for ∂/∂m (which
@@ -78,11 +77,11 @@ fn maclaurin<D: DualNum<f64> + Copy>(u: D, m: D) -> Jacobi<D> {
 /// expansion in k² (DLMF 22.10.1–3) leaves an O(k⁴) < 1e-20 error.
 fn landen<D: DualNum<f64> + Copy>(u: D, m: D, m1: D) -> Jacobi<D> {
     // k² is carried (k_0² = m exactly), not k, so that no √m with a singular derivative at m = 0 appears.
-    let mut ks = [D::zero(); MAX_AGM];
+    let mut ks = [D::zero(); MAX_LANDEN];
     let (mut k2, mut kp) = (m, sqrt0(m1));
     let mut v = u;
     let mut n = 0;
-    while k2.re() > 1e-10 && n < MAX_AGM {
+    while k2.re() > 1e-10 && n < MAX_LANDEN {
         let k = k2 / ((kp + 1.0) * (kp + 1.0)); // k_{n+1} = k_n²/(1 + k_n′)²
         kp = sqrt0(kp) * 2.0 / (kp + 1.0);
         k2 = k * k;
@@ -105,80 +104,117 @@ fn landen<D: DualNum<f64> + Copy>(u: D, m: D, m1: D) -> Jacobi<D> {
     Jacobi { sn: s, cn: c, dn: d }
 }
 
-/// sn, cn, dn for 0 ≤ m1 ≤ 1 and |u| ≤ K/2 (or any u when m1 = 0), without reduction. Takes both m and m1
-/// so that neither is formed by cancellation.
-fn core<D: DualNum<f64> + Copy>(u: D, m: D, m1: D) -> Jacobi<D> {
-    if m1.re() == 0.0 {
-        // DLMF 22.10.4–6 to first order in m1.
-        let (t, sech) = (u.tanh(), u.cosh().recip());
-        let w = (u.sinh() * u.cosh() - u) * m1 * 0.25;
-        let w2 = (u.sinh() * u.cosh() + u) * m1 * 0.25;
-        return Jacobi { sn: t - w * sech * sech, cn: sech + w * t * sech, dn: sech + w2 * t * sech };
+/// m ≥ ½ (m1 ≤ ½), 0 ≤ u ≤ K: the Jacobi imaginary transformation (DLMF 22.6.1) maps (u | m) to the imaginary
+/// argument iu at the small parameter m1: S = sn(iu|m1)/i = sc(u|m) is real, and sn, cn, dn follow from it.
+/// S comes from the descending Landen transformation (DLMF 22.7.1) at imaginary argument,
+/// S_n = (1 + k)S_{n+1}/(1 − kS²_{n+1}), on the moduli k_0² = m1, k′_0 = √m, k_{n+1} = k_n²/(1 + k′_n)²; the
+/// bottom level uses the first-order expansion in k² (DLMF 22.10.1 at iu), stopped once k²·cosh²v < 1e-15 (the
+/// neglected O(k⁴cosh⁴v) is then < 1e-30 in the value and < 1e-15 relative in the m1-derivative). Nothing here is a function of √m1, so derivatives in m1 stay accurate
+/// as m1 → 0 (the real-argument transformations carry k′ = √m1, whose derivative is singular there), and
+/// 1 − kS² > 0 up to the pole of sc at u = K (its cancellation near K matches the condition number K/(K − u)).
+fn imaginary<D: DualNum<f64> + Copy>(u: D, m: D, m1: D) -> Jacobi<D> {
+    let sc = sc_imaginary(u, m, m1);
+    // From sc alone (1/cn² = 1 + sc², dn² = m1 + m·cn²), without the quotient-rule cancellations of S/C:
+    // sn = S/√(1 + S²), cn = 1/√(1 + S²), dn = √((1 + m1·S²)/(1 + S²)); in t = 1/S beyond S = 1 (no overflow
+    // of S² near the pole at u = K).
+    match sc {
+        Sc::S(s) => {
+            let q = (s * s + 1.0).sqrt().recip();
+            Jacobi { sn: s * q, cn: q, dn: ((m1 * s * s + 1.0) * q * q).sqrt() }
+        }
+        Sc::T(t) => {
+            // (t < 0 by a rounding when u is K rounded up: cn then continues analytically through 0)
+            let q = (t * t + 1.0).sqrt().recip();
+            Jacobi { sn: q, cn: t * q, dn: sqrt0((t * t + m1) * q * q) }
+        }
     }
+}
+
+/// sc(u|m) = sn/cn, as S itself (|S| ≤ 1) or as its reciprocal t = cs (|S| > 1).
+enum Sc<D> {
+    S(D),
+    T(D),
+}
+
+/// 1/x for possibly huge |x|: as exp(−ln|x|) beyond 1e50, because num-dual's recip forms 2/x³ for the second
+/// derivative, which underflows to 0 for |x| ≳ 1e103 (dropping a term) and overflows x′²-products.
+fn recip_wide<D: DualNum<f64> + Copy>(x: D) -> D {
+    if x.re().abs() > 1e50 {
+        let sign = x.re().signum();
+        (-(x * sign).ln()).exp() * sign
+    } else {
+        x.recip()
+    }
+}
+
+/// S = sc(u|m) = sn(iu|m1)/i by the imaginary-argument Landen recursion (see [`imaginary`]).
+fn sc_imaginary<D: DualNum<f64> + Copy>(u: D, m: D, m1: D) -> Sc<D> {
+    let mut ks = [D::zero(); MAX_LANDEN];
+    let (mut k2, mut kp) = (m1, sqrt0(m));
+    let mut v = u;
+    let mut n = 0;
+    let ch2 = |x: f64| if x.abs() < 300.0 { x.cosh().powi(2) } else { f64::INFINITY };
+    while k2.re() * ch2(v.re()) >= 1e-15 && k2.re() > 0.0 && n < MAX_LANDEN {
+        let k = k2 / ((kp + 1.0) * (kp + 1.0));
+        kp = sqrt0(kp) * 2.0 / (kp + 1.0);
+        k2 = k * k;
+        ks[n] = k;
+        v /= k + 1.0;
+        n += 1;
+    }
+    if n == 1 && v.re() > 300.0 {
+        // sinh v would overflow its square: with k_1² below round-off (k_1²cosh²v < 1e-15), S_1 = sinh v =
+        // e^v/2 to f64, and t = 1/S_0 = (2e^{−v} − e^{v + ln k}/2)/(1 + k) is formed in exponentials.
+        let k = ks[0];
+        return Sc::T(((-v).exp() * 2.0 - (v + ln0(k)).exp() * 0.5) / (k + 1.0));
+    }
+    // Bottom level: S_N = sinh v + (k²/4)(sinh v cosh v − v) cosh v. S_n = sn(iv_n|k_n²)/i, and the top-level
+    // S_0 = sc(u|m) by the imaginary transformation sn(iu|m1) = i·sc(u|m); the recursion
+    // S_n = (1 + k)S_{n+1}/(1 − k S²_{n+1}) involves S only.
+    let (sh, chv) = (v.sinh(), v.cosh());
+    let mut s = sh + (sh * chv - v) * k2 * 0.25 * chv;
+    for (idx, &k) in ks[..n].iter().enumerate().rev() {
+        let den = -k * s * s + 1.0;
+        if idx == 0 {
+            let num = (k + 1.0) * s;
+            return if num.re().abs() <= den.re().abs() {
+                Sc::S(num / den)
+            } else {
+                // t = (1 − kS²)/((1 + k)S) as two terms: the quotient form's dual parts overflow for S ≈ 1e140
+                // (den′·num ≈ S³), while these stay at the size of the result's.
+                Sc::T(recip_wide(num) - s * (k / (k + 1.0)))
+            };
+        }
+        s = (k + 1.0) * s / den;
+    }
+    if s.re().abs() <= 1.0 {
+        Sc::S(s)
+    } else {
+        Sc::T(s.recip())
+    }
+}
+
+/// sn, cn, dn for 0 ≤ u ≤ K (m ≥ ½) or 0 ≤ u ≤ K/2 (m < ½), choosing the form as described above.
+fn core<D: DualNum<f64> + Copy>(u: D, m: D, m1: D) -> Jacobi<D> {
     if u.re().abs() < MACLAURIN_U {
         return maclaurin(u, m);
     }
-    if u.re().abs() < 1.0 {
-        return landen(u, m, m1);
+    if m1.re() <= 0.5 {
+        return imaginary(u, m, m1);
     }
-    // AGM a_{i+1} = (a_i + b_i)/2, b_{i+1} = √(a_i b_i), a_0 = 1, b_0 = √m1; the differences
-    // a_i − b_i = c_i²/(2a_{i+1}) with c_0² = m, c_{i+1}² = (a_i − b_i)²/4 are formed without cancellation
-    // (and without √m, whose derivative is singular at m = 0).
-    let mut em = [D::zero(); MAX_AGM];
-    let mut en = [D::zero(); MAX_AGM];
-    let mut diff = [D::zero(); MAX_AGM];
-    let mut a = D::one();
-    let mut b = sqrt0(m1);
-    let mut c2 = m;
-    let mut l = 0;
-    for i in 0..MAX_AGM {
-        l = i;
-        em[i] = a;
-        en[i] = b;
-        let next = (a + b) * 0.5;
-        diff[i] = c2 / (next * 2.0);
-        if diff[i].re() <= CA * a.re() {
-            a = next;
-            break;
-        }
-        c2 = diff[i] * diff[i] * 0.25;
-        b = sqrt0(a * b);
-        a = next;
-    }
-    // Backward Gauss transformation on the ratio c = cot-like variable (Bulirsch 1965).
-    let (s, co) = (u * a).sin_cos();
-    let mut ratio = co / s;
-    let mut c = a * ratio;
-    let mut dn = D::one();
-    for ii in (0..=l).rev() {
-        let bb = em[ii];
-        ratio *= c;
-        c *= dn;
-        // dn = (b_i + r)/(a_i + r) = 1 − (a_i − b_i)/(a_i + r): the second form when the correction is small,
-        // which keeps the dual parts free of the cancellation (b_i + r)/(a_i + r) suffers for large r.
-        let corr = diff[ii] / (bb + ratio);
-        dn = if corr.re() < 0.5 { -corr + 1.0 } else { (en[ii] + ratio) / (bb + ratio) };
-        ratio = c / bb;
-    }
-    let _ = dn; // the last level's dn is recomputed below from cn
-    let r = (c * c + 1.0).sqrt().recip();
-    let sn = if s.re() >= 0.0 { r } else { -r };
-    let cn = c * sn;
-    // dn² = m1 + m·cn² (m > ½) or 1 − m·sn² (m ≤ ½): without cancellation in the value or in the dual parts.
-    let dn = if m.re() > 0.5 { sqrt0(m1 + m * cn * cn) } else { (-m * sn * sn + 1.0).sqrt() };
-    Jacobi { sn, cn, dn }
+    landen(u, m, m1)
 }
 
-/// sn, cn, dn for |u| ≤ K using the reflection about K/2 (u ≥ 0 assumed).
+/// sn, cn, dn for 0 ≤ u ≤ K. For m ≥ ½ the imaginary-transformation form is valid on the whole quarter
+/// period; for m < ½ (K < 1.86) the real Landen form is used up to K/2 and the quarter-period reflection
+/// (DLMF 22.4.iii, v = K − u) above it: sn(u) = √(1 − m1·sd²(v)), cn(u) = k′·sd(v), dn(u) = k′·nd(v).
 fn quarter<D: DualNum<f64> + Copy>(u: D, m: D, m1: D, k: D) -> Jacobi<D> {
-    if m1.re() == 0.0 || u.re() <= 0.5 * k.re() {
+    if m1.re() <= 0.5 || u.re() <= 0.5 * k.re() {
         return core(u, m, m1);
     }
     let j = core(k - u, m, m1);
     let kp = sqrt0(m1);
     let inv = j.dn.recip();
-    // sn(u) = cd(v) = √(1 − m1·sd²(v)): with m1 factored out, the dual parts avoid the cancellation of the
-    // quotient rule on cn/dn (cd′ = −m1·sd·nd is tiny as m1 → 0); 1 − m1·sd² ≥ ½ for v ≤ K/2.
     let sd = j.sn * inv;
     Jacobi { sn: (-m1 * sd * sd + 1.0).sqrt(), cn: kp * sd, dn: kp * inv }
 }
@@ -189,7 +225,13 @@ fn reduce<D: DualNum<f64> + Copy>(u: D, m1: D) -> (f64, D, D) {
         return (0.0, u, D::from(f64::INFINITY));
     }
     let k = k_comp(m1);
-    let j = (u.re() / (2.0 * k.re())).round();
+    // |u| ≤ K (with a few ulps of slack for a u that is K rounded up) is not reduced: reducing u ≈ K by 2K
+    // would route ∂K/∂m1 (≈ −1/(2m1)) into the result's dual parts.
+    let j = if u.re().abs() <= k.re() * (1.0 + 8.0 * f64::EPSILON) {
+        0.0
+    } else {
+        (u.re() / (2.0 * k.re())).round()
+    };
     if j == 0.0 {
         (0.0, u, k)
     } else {
@@ -197,30 +239,67 @@ fn reduce<D: DualNum<f64> + Copy>(u: D, m1: D) -> (f64, D, D) {
     }
 }
 
-fn check(f: &'static str, u: f64, m1: f64, arg: &'static str) -> Result<(), DomainError> {
+/// m1 = 0: tanh, sech, sech with their first-order terms in m1 (A&S 16.15.1–3), written so that no
+/// overflowing product appears: sn = tanh u + (m1/4)(tanh u − u sech²u), cn = sech u − (m1/4) tanh u (sinh u −
+/// u sech u), dn = sech u + (m1/4) tanh u (sinh u + u sech u). For |u| > 350 the m1-terms (whose derivatives
+/// exceed 1e150) are dropped.
+fn hyperbolic<D: DualNum<f64> + Copy>(u: D, m1: D) -> Jacobi<D> {
+    let t = u.tanh();
+    if u.re().abs() > 350.0 {
+        let z = D::zero();
+        return Jacobi { sn: t, cn: z, dn: z };
+    }
+    let sech = u.cosh().recip();
+    let (sh, us) = (u.sinh(), u * sech);
+    let q = m1 * 0.25;
+    Jacobi { sn: t + q * (t - us * sech), cn: sech - q * t * (sh - us), dn: sech + q * t * (sh + us) }
+}
+
+fn check(f: &'static str, u: f64, m: f64, m1: f64) -> Result<(), DomainError> {
     if !u.is_finite() {
         return Err(DomainError::new(f, "u", u, "finite real"));
     }
+    if !(m.is_finite() && (0.0..=1.0).contains(&m)) {
+        return Err(DomainError::new(f, "m", m, "[0, 1]"));
+    }
     if !(m1.is_finite() && (0.0..=1.0).contains(&m1)) {
-        return Err(DomainError::new(f, arg, if arg == "m" { 1.0 - m1 } else { m1 }, "[0, 1]"));
+        return Err(DomainError::new(f, "m1", m1, "[0, 1] (m1 = 1 − m)"));
     }
     Ok(())
 }
 
 /// sn, cn, dn without argument checks (u finite, m + m1 = 1, m1 ∈ [0, 1]).
 pub(crate) fn jacobi_unchecked<D: DualNum<f64> + Copy>(u: D, m: D, m1: D) -> Jacobi<D> {
+    if m1.re() == 0.0 {
+        return hyperbolic(u, m1);
+    }
     let (j, r, k) = reduce(u, m1);
     let neg = r.re() < 0.0;
     let q = quarter(if neg { -r } else { r }, m, m1, k);
-    let sgn_sn = if neg { -1.0 } else { 1.0 } * if (j as i64) % 2 != 0 { -1.0 } else { 1.0 };
-    let sgn_cn = if (j as i64) % 2 != 0 { -1.0 } else { 1.0 };
+    let odd = (j as i64) % 2 != 0;
+    let sgn_sn = if neg { -1.0 } else { 1.0 } * if odd { -1.0 } else { 1.0 };
+    let sgn_cn = if odd { -1.0 } else { 1.0 };
     Jacobi { sn: q.sn * sgn_sn, cn: q.cn * sgn_cn, dn: q.dn }
 }
 
 fn am_impl<D: DualNum<f64> + Copy>(u: D, m: D, m1: D) -> D {
+    if m1.re() == 0.0 {
+        // am(u|1) = gd(u) = atan(sinh u) (+ first order in m1 through sn/cn)
+        let j = hyperbolic(u, m1);
+        return (j.sn / j.cn).atan();
+    }
     let (j, r, k) = reduce(u, m1);
     let neg = r.re() < 0.0;
-    let q = quarter(if neg { -r } else { r }, m, m1, k);
+    let ra = if neg { -r } else { r };
+    if m1.re() <= 0.5 && ra.re() >= MACLAURIN_U {
+        // am = atan(sc) directly from the imaginary-transformation form
+        let a = match sc_imaginary(ra, m, m1) {
+            Sc::S(s) => s.atan(),
+            Sc::T(t) => -t.atan() + std::f64::consts::FRAC_PI_2,
+        };
+        return (if neg { -a } else { a }) + j * PI;
+    }
+    let q = quarter(ra, m, m1, k);
     // am ∈ [0, π/2] here (sn, cn ≥ 0); num-dual's atan2 differentiates y/x and is NaN at cn = 0.
     let a = if q.sn.re() <= q.cn.re() {
         (q.sn / q.cn).atan()
@@ -236,26 +315,26 @@ pub trait JacobiElliptic: DualNum<f64> + Copy {
     /// sn, cn, dn at (u | m), m ∈ [0, 1]; u any finite real (full accuracy for |u| ≤ K(m)).
     fn jacobi(self, m: Self) -> Result<Jacobi<Self>, DomainError> {
         let m1 = -m + 1.0;
-        check("jacobi", self.re(), if m.re().is_nan() { f64::NAN } else { m1.re() }, "m")?;
+        check("jacobi", self.re(), m.re(), m1.re())?;
         Ok(jacobi_unchecked(self, m, m1))
     }
 
     /// sn, cn, dn at (u | 1 − m1) from the complementary parameter m1 ∈ [0, 1] (accurate down to 1e-300).
     fn jacobi_comp(self, m1: Self) -> Result<Jacobi<Self>, DomainError> {
-        check("jacobi_comp", self.re(), m1.re(), "m1")?;
+        check("jacobi_comp", self.re(), 1.0 - m1.re(), m1.re())?;
         Ok(jacobi_unchecked(self, -m1 + 1.0, m1))
     }
 
     /// Jacobi amplitude am(u | m), continuous and increasing in u (am(u + 2K) = am(u) + π).
     fn jacobi_am(self, m: Self) -> Result<Self, DomainError> {
         let m1 = -m + 1.0;
-        check("jacobi_am", self.re(), if m.re().is_nan() { f64::NAN } else { m1.re() }, "m")?;
+        check("jacobi_am", self.re(), m.re(), m1.re())?;
         Ok(am_impl(self, m, m1))
     }
 
     /// am(u | 1 − m1) from the complementary parameter.
     fn jacobi_am_comp(self, m1: Self) -> Result<Self, DomainError> {
-        check("jacobi_am_comp", self.re(), m1.re(), "m1")?;
+        check("jacobi_am_comp", self.re(), 1.0 - m1.re(), m1.re())?;
         Ok(am_impl(self, -m1 + 1.0, m1))
     }
 }
