@@ -9,12 +9,14 @@
 //!   num-dual's [`DualNum`](num_dual::DualNum) so that derivatives are exact.
 //! * [`rod`]: closed-form equilibria of the Kirchhoff rod (the localizing end loop).
 //! * [`params`]: validated physical parameters and derived quantities.
+//! * [`plectoneme`]: plectoneme constructions (the paper's glued plectoneme; balance and variational methods).
 //! * [`solve`]: the constrained minimizer (argmin solver, exact derivatives from num-dual).
 //! * [`plot`]: small SVG line charts for the command line and the examples.
 #![warn(missing_docs)]
 
 pub mod error;
 pub mod params;
+pub mod plectoneme;
 pub mod plot;
 pub mod rod;
 pub mod solve;

@@ -1,7 +1,10 @@
 //! Solvers.
 //!
+//! * [`newton`]: damped Newton with an exact dual-number Jacobian (balance and variational methods).
 //! * [`sqp`]: a constrained minimizer (sequential quadratic programming with the exact Lagrangian Hessian from
 //!   num-dual, inertia correction and an ℓ1 merit line search), implemented as an argmin [`Solver`](argmin::core::Solver).
+pub mod newton;
 pub mod sqp;
 
+pub use newton::{newton, NewtonReport};
 pub use sqp::{minimize, ConstrainedProblem, SqpOptions, SqpReport};

@@ -1,0 +1,293 @@
+//! The glued plectoneme at zero temperature (paper §4–5, corrected; derivation and verification in
+//! `docs/glued_plectoneme_derivation.md`).
+//!
+//! Dimensionless throughout: lengths in λ = √(Kb/F), moments in Kb/λ, energies in F·λ; b = M3·λ/Kb,
+//! kt = Kt/Kb, L̃ = L/λ. The end loop ([`EndLoop`]) is cut at ±s1 where the distance from its two-fold (y) axis
+//! is stationary (eq 13), and two helices of m turns about the y axis are inserted:
+//!
+//! * r = √(X² + Z²), Q = Y′, A = (X·Z′ − Z·X′)/r² (signed, from tangent continuity), |α| = atan(|Q|/(|A|r)),
+//!   Frenet torsion τ = −A·Q (left-handed superhelix for b > 0), helix length L2 = 2πm/|A| per strand;
+//! * link (eq 11 + loop writhe): ΔLk = b·L̃/(2π·kt) + W_loop + 2m·sin|α|;
+//! * length (eq 12): L̃1 + 2L̃2 = L̃;  loop ends (eq 18b with β): L̃1/2 = K(m)/β;
+//! * balance (eq 17 corrected): |b − τ|·√(R(s1)² + τ²) = 1, R(s1)² = X² + Y² (the loop's curvature at the cut);
+//! * variational (eq 25 corrected): −(2/r)cos³α sin α + χ·b·cos 2α + M_ω sin α = 0, χ = sgn τ,
+//!   M_ω = −sgn(A)·X(s1) (the moment at the cut about the axis the strand winds positively around).
+//!
+//! Unknowns y = (b, ℓ/100, s1, m, L1/L) with ℓ = ln(z3 − 1): all O(1).
+use crate::error::{DomainError, ParameterError, SolveError};
+use crate::params::Dna;
+use crate::rod::EndLoop;
+use crate::solve::newton;
+use nalgebra::{SVector, Vector3};
+use num_dual::{DualNum, DualSVec64};
+use std::f64::consts::PI;
+
+/// Scale of ℓ = ln(z3 − 1) in the unknown vector (ℓ ranges over −20 … −300 for DNA-sized molecules).
+const ELL_SCALE: f64 = 100.0;
+
+/// Which condition closes the system.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum GluedMethod {
+    /// Balance of forces and moments at the cut (corrected eq 17).
+    Balance,
+    /// Corrected pitch-angle equation (eq 25) with the tangency condition (eq 13).
+    Variational,
+}
+
+/// A molecule under a force with a prescribed added link.
+#[derive(Debug, Clone, Copy)]
+pub struct GluedScene {
+    /// The molecule.
+    pub dna: Dna,
+    /// Pulling force F in pN.
+    pub force_pn: f64,
+    /// Added linking number ΔLk (turns).
+    pub delta_lk: f64,
+}
+
+impl GluedScene {
+    /// A validated scene (the molecule's fields, force > 0, ΔLk > 0 and finite).
+    pub fn new(dna: Dna, force_pn: f64, delta_lk: f64) -> Result<Self, ParameterError> {
+        dna.validate()?;
+        if !(force_pn.is_finite() && force_pn > 0.0) {
+            return Err(ParameterError { field: "force_pn", value: force_pn, range: "finite and > 0 pN" });
+        }
+        if !(delta_lk.is_finite() && delta_lk > 0.0) {
+            return Err(ParameterError { field: "delta_lk", value: delta_lk, range: "finite and > 0 turns" });
+        }
+        Ok(Self { dna, force_pn, delta_lk })
+    }
+
+    /// λ = √(Kb/F) in nm.
+    pub fn lambda_nm(&self) -> f64 {
+        (self.dna.bend_modulus_pn_nm2 / self.force_pn).sqrt()
+    }
+    fn l_tilde(&self) -> f64 {
+        self.dna.length_nm / self.lambda_nm()
+    }
+    fn kt(&self) -> f64 {
+        self.dna.twist_modulus_pn_nm2 / self.dna.bend_modulus_pn_nm2
+    }
+}
+
+/// The end loop and the helix fitted at the cut s1 (dimensionless, λ = 1).
+#[derive(Debug, Clone, Copy)]
+pub struct Cut<D> {
+    /// The end loop (F = Kb = 1).
+    pub end_loop: EndLoop<D>,
+    /// P(s1).
+    pub p: Vector3<D>,
+    /// t(s1).
+    pub t: Vector3<D>,
+    /// Helix radius r = √(X² + Z²).
+    pub r: D,
+    /// Axial speed Q = Y′(s1).
+    pub q: D,
+    /// Angular speed A (signed).
+    pub a: D,
+    /// |pitch angle| in rad.
+    pub alpha: D,
+    /// Frenet torsion of the helix τ = −A·Q.
+    pub tau: D,
+}
+
+impl<D: DualNum<f64> + Copy> Cut<D> {
+    /// The cut of the loop (b, ℓ = ln(z3 − 1)) at s1 (all dimensionless).
+    pub fn new(b: D, ell: D, s1: D) -> Result<Self, DomainError> {
+        let end_loop = EndLoop::new(D::one(), D::one(), b, ell.exp())?;
+        let p = end_loop.position(s1)?;
+        let t = end_loop.tangent(s1)?;
+        let r2 = p[0] * p[0] + p[2] * p[2];
+        let r = r2.sqrt();
+        let q = t[1];
+        let a = (p[0] * t[2] - p[2] * t[0]) / r2;
+        let alpha = (q.abs() / (a.abs() * r)).atan();
+        Ok(Self { end_loop, p, t, r, q, a, alpha, tau: -a * q })
+    }
+
+    /// Eq 13: X·X′ + Z·Z′ (zero at the cut).
+    pub fn tangency(&self) -> D {
+        self.p[0] * self.t[0] + self.p[2] * self.t[2]
+    }
+
+    /// Corrected eq 17: |b − τ|·√(R(s1)² + τ²) − 1.
+    pub fn balance_residual(&self) -> D {
+        let b = self.end_loop.b();
+        let r2 = self.p[0] * self.p[0] + self.p[1] * self.p[1];
+        (b - self.tau).abs() * (r2 + self.tau * self.tau).sqrt() - 1.0
+    }
+
+    /// Corrected eq 25 (in units of Kb/λ²·λ): −(2/r)cos³α sin α + χ b cos 2α + M_ω sin α, from its closed form.
+    pub fn pitch_residual(&self) -> D {
+        let b = self.end_loop.b();
+        let (s, c) = self.alpha.sin_cos();
+        let chi = if self.tau.re() >= 0.0 { 1.0 } else { -1.0 };
+        let m_w = -self.p[0] * self.a.re().signum();
+        -(c * c * c * s * 2.0) / self.r + b * chi * (self.alpha * 2.0).cos() + m_w * s
+    }
+
+    /// Helix length per strand for m turns, L̃2 = 2πm/|A|.
+    pub fn helix_length(&self, m: D) -> D {
+        m * (2.0 * PI) / self.a.abs()
+    }
+}
+
+/// Residuals of the glued system at y = (b, ℓ/100, s1, m, L1/L): [eq 13, closure (17 or 25), link, length, 18b].
+fn residuals<D: DualNum<f64> + Copy>(
+    scene: &GluedScene,
+    method: GluedMethod,
+    y: &SVector<D, 5>,
+) -> Result<SVector<D, 5>, SolveError> {
+    let (lt, kt) = (scene.l_tilde(), scene.kt());
+    let (b, ell, s1, m, l1) = (y[0], y[1] * ELL_SCALE, y[2], y[3], y[4] * lt);
+    let c = Cut::new(b, ell, s1)?;
+    let closure = match method {
+        GluedMethod::Balance => c.balance_residual(),
+        GluedMethod::Variational => c.pitch_residual(),
+    };
+    let link = b * (lt / (2.0 * PI * kt)) + c.end_loop.writhe() + m * c.alpha.sin() * 2.0 - scene.delta_lk;
+    let length = (l1 + c.helix_length(m) * 2.0) / lt - 1.0;
+    let half = c
+        .end_loop
+        .half_length_nm()
+        .ok_or_else(|| SolveError::Internal("loop became homoclinic: z3 − 1 underflowed".into()))?;
+    let ends = (l1 * 0.5 - half) / lt;
+    Ok(SVector::from([c.tangency(), closure, link, length, ends]))
+}
+
+/// First root of the tangency function on s > 0 (the outer lobe: X² + Z² has a local maximum there), by a
+/// scan in steps of 0.02 up to s = 12 and bisection (60 halvings).
+fn first_tangency_root(b: f64, ell: f64) -> Result<f64, SolveError> {
+    let t = |s: f64| Cut::new(b, ell, s).map(|c| c.tangency());
+    let mut prev = (0.02, t(0.02)?);
+    let mut s = 0.04;
+    while s < 12.0 {
+        let f = t(s)?;
+        if prev.1 * f < 0.0 {
+            let (mut lo, mut hi) = (prev.0, s);
+            let flo = prev.1;
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                if t(mid)? * flo > 0.0 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            return Ok(0.5 * (lo + hi));
+        }
+        prev = (s, f);
+        s += 0.02;
+    }
+    Err(SolveError::Internal(format!("no tangency point on the loop for b = {b}")))
+}
+
+/// The long-rod (homoclinic) helix of a method: (b, s1) solving [eq 13, closure] at z3 = 1.
+pub fn universal_helix(method: GluedMethod) -> Result<(f64, f64), SolveError> {
+    let b0 = match method {
+        GluedMethod::Balance => 0.48,
+        GluedMethod::Variational => 1.05,
+    };
+    let ell = -700.0; // z3 − 1 = e^-700: homoclinic to round-off everywhere used
+    let s10 = first_tangency_root(b0, ell)?;
+    let f = |v: SVector<DualSVec64<2>, 2>| -> Result<SVector<DualSVec64<2>, 2>, SolveError> {
+        let c = Cut::new(v[0], DualSVec64::<2>::from(ell), v[1])?;
+        let closure = match method {
+            GluedMethod::Balance => c.balance_residual(),
+            GluedMethod::Variational => c.pitch_residual(),
+        };
+        Ok(SVector::from([c.tangency(), closure]))
+    };
+    let r = newton(f, SVector::from([b0, s10]), 1e-14, 50)?;
+    Ok((r.x[0], r.x[1]))
+}
+
+/// A solved glued plectoneme, in physical units.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct GluedPlectoneme {
+    /// The closing condition used.
+    pub method: GluedMethod,
+    /// b = M3·λ/Kb.
+    pub b: f64,
+    /// Twist moment (torque) M3 in pN·nm.
+    pub torque_pn_nm: f64,
+    /// z1 (cos θ at the apex).
+    pub z1: f64,
+    /// ln(z3 − 1).
+    pub ln_z3_minus_1: f64,
+    /// Cut position s1 in nm.
+    pub s1_nm: f64,
+    /// Turns per helix m.
+    pub turns: f64,
+    /// Loop (core + tails) length L1 in nm.
+    pub loop_length_nm: f64,
+    /// Length in the two helices 2·L2 in nm.
+    pub plectoneme_length_nm: f64,
+    /// Helix radius r in nm.
+    pub radius_nm: f64,
+    /// |pitch angle| α in rad.
+    pub pitch_angle_rad: f64,
+    /// Loop writhe.
+    pub loop_writhe: f64,
+    /// End-to-end extension L1 − δ in nm.
+    pub extension_nm: f64,
+    /// Residuals [eq 13, closure, link, length, eq 18b] at the solution.
+    pub residuals: [f64; 5],
+    /// Newton iterations.
+    pub iterations: usize,
+}
+
+/// Solve the glued plectoneme of `scene` with `method` (balance or variational): a start from the long-rod
+/// universal helix, then Newton on all five equations with an exact dual-number Jacobian.
+pub fn solve(scene: &GluedScene, method: GluedMethod) -> Result<GluedPlectoneme, SolveError> {
+    let (lt, kt) = (scene.l_tilde(), scene.kt());
+    let (b, s1) = universal_helix(method)?;
+    let c = Cut::new(b, -700.0, s1)?;
+    let tw = b * lt / (2.0 * PI * kt);
+    let m = (scene.delta_lk - tw - c.end_loop.writhe()) / (2.0 * c.alpha.sin());
+    if !(m > 0.0) {
+        return Err(SolveError::Domain(DomainError::new(
+            "glued::solve",
+            "delta_lk",
+            scene.delta_lk,
+            "above the link stored by twist and the end loop alone (no plectoneme turns otherwise)",
+        )));
+    }
+    let l1 = lt - 2.0 * c.helix_length(m);
+    if !(l1 > 2.0 * s1 + 2.0) {
+        return Err(SolveError::Domain(DomainError::new(
+            "glued::solve",
+            "length_nm",
+            scene.dna.length_nm,
+            "long enough that the helices leave a loop: L1 = L − 2L2 > 2s1",
+        )));
+    }
+    // K ≈ ln(4/√m1) = βL̃1/2  ⇒  m1 ≈ 16 e^{−βL̃1}, z3 − 1 = m1(z3 − z1) ≈ m1(1 − z1)
+    let beta = c.end_loop.beta();
+    let ell = (16.0 * (1.0 - c.end_loop.z1())).ln() - beta * l1;
+    let y0 = SVector::from([b, ell / ELL_SCALE, s1, m, l1 / lt]);
+    let f = |y: SVector<DualSVec64<5>, 5>| residuals(scene, method, &y);
+    let rep = newton(f, y0, 1e-13, 60)?;
+    let y = rep.x;
+    let res = residuals(scene, method, &y)?;
+    let (b, ell, s1, m, l1) = (y[0], y[1] * ELL_SCALE, y[2], y[3], y[4] * lt);
+    let c = Cut::new(b, ell, s1)?;
+    let lam = scene.lambda_nm();
+    Ok(GluedPlectoneme {
+        method,
+        b,
+        torque_pn_nm: b * scene.dna.bend_modulus_pn_nm2 / lam,
+        z1: c.end_loop.z1(),
+        ln_z3_minus_1: ell,
+        s1_nm: s1 * lam,
+        turns: m,
+        loop_length_nm: l1 * lam,
+        plectoneme_length_nm: 2.0 * c.helix_length(m) * lam,
+        radius_nm: c.r * lam,
+        pitch_angle_rad: c.alpha,
+        loop_writhe: c.end_loop.writhe(),
+        extension_nm: (l1 - c.end_loop.extension_deficit_nm()) * lam,
+        residuals: [res[0], res[1], res[2], res[3], res[4]],
+        iterations: rep.iterations,
+    })
+}
