@@ -245,7 +245,7 @@ pub fn solve(scene: &GluedScene, method: GluedMethod) -> Result<GluedPlectoneme,
     let c = Cut::new(b, -700.0, s1)?;
     let tw = b * lt / (2.0 * PI * kt);
     let m = (scene.delta_lk - tw - c.end_loop.writhe()) / (2.0 * c.alpha.sin());
-    if !(m > 0.0) {
+    if m.is_nan() || m <= 0.0 {
         return Err(SolveError::Domain(DomainError::new(
             "glued::solve",
             "delta_lk",
@@ -254,7 +254,7 @@ pub fn solve(scene: &GluedScene, method: GluedMethod) -> Result<GluedPlectoneme,
         )));
     }
     let l1 = lt - 2.0 * c.helix_length(m);
-    if !(l1 > 2.0 * s1 + 2.0) {
+    if l1.is_nan() || l1 <= 2.0 * s1 + 2.0 {
         return Err(SolveError::Domain(DomainError::new(
             "glued::solve",
             "length_nm",
