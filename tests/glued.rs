@@ -88,3 +88,127 @@ fn grid_points_match_the_prototype() {
         assert!(p.residuals.iter().all(|v| v.abs() < 1e-12), "{:?}", p.residuals);
     }
 }
+
+/// A plectoneme whose centreline the geometric tests build (F = 1 pN, L = 1000 nm, balance).
+fn built(method: GluedMethod, dlk: f64) -> (GluedScene, plectoneme::plectoneme::GluedPlectoneme) {
+    let scene = GluedScene::new(dna(1000.0), 1.0, dlk).unwrap();
+    let p = solve(&scene, method).unwrap();
+    (scene, p)
+}
+
+#[test]
+fn built_centreline_is_continuous_at_the_cuts() {
+    // Position and tangent on both sides of u = ±s1 and u = ±(s1 + L2), at u0 ∓ ε with ε = 1e-12 nm (each
+    // side's own formula): the position jump P(u0+ε) − P(u0−ε) − 2ε·t is O(κε²) + round-off of |P| (≈ 1e-14 nm)
+    // if continuous, the tangent jump O(κε) ≈ 1e-13. Bound 1e-10 relative (the issue's), positions relative to
+    // the plectoneme radius. (The curvature is discontinuous at the cut, which is why ε must be small.)
+    for (method, dlk) in [(GluedMethod::Balance, 4.5), (GluedMethod::Variational, 8.6)] {
+        let (scene, p) = built(method, dlk);
+        let lam = scene.lambda_nm();
+        let l2 = 0.5 * p.plectoneme_length_nm;
+        for u0 in [p.s1_nm, p.s1_nm + l2, -p.s1_nm, -(p.s1_nm + l2)] {
+            let e = 1e-12;
+            let (a, ta) = p.centreline(lam, u0 - e).unwrap();
+            let (b, tb) = p.centreline(lam, u0 + e).unwrap();
+            let dp = (b - a - ta * (2.0 * e)).norm() / p.radius_nm;
+            let dt = (ta - tb).norm();
+            assert!(dp < 1e-10 && dt < 1e-10, "{method:?} at u = {u0}: |ΔP|/r = {dp:e}, |Δt| = {dt:e}");
+            assert!((ta.norm() - 1.0).abs() < 1e-13);
+        }
+    }
+}
+
+/// Gauss double-integral writhe of the built curve, closed at infinity by half-lines along the end tangent d
+/// from where the tails are straight to round-off (βs = 22 on the loop: 1 − z < 1e-18); the curve–half-line
+/// terms are integrated in closed form, ∫₀^∞ dτ/|w ∓ τd|³ = 1/(|w|(|w| ∓ w·d)). Midpoint rule with the
+/// (integrable) diagonal left out; two steps and Richardson extrapolation (the rule is second order).
+fn gauss_writhe(p: &plectoneme::plectoneme::GluedPlectoneme, lam: f64) -> f64 {
+    let beta = Cut::new(p.b, p.ln_z3_minus_1, p.s1_nm / lam).unwrap().end_loop.beta();
+    let s_end = (22.0 / beta).min(0.5 * p.loop_length_nm / lam * (1.0 - 1e-12));
+    let u_end = (s_end + 0.5 * p.plectoneme_length_nm / lam) * lam; // nm
+    let (e_top, d) = p.centreline(lam, u_end).unwrap();
+    let (e_bot, _) = p.centreline(lam, -u_end).unwrap();
+    let rule = |h: f64| {
+        let n = (2.0 * u_end / h).round() as usize;
+        let h = 2.0 * u_end / n as f64;
+        let pts: Vec<_> = (0..n).map(|i| p.centreline(lam, -u_end + (i as f64 + 0.5) * h).unwrap()).collect();
+        let (mut pairs, mut lines) = (0.0, 0.0);
+        for (i, (pi, ti)) in pts.iter().enumerate() {
+            for (pj, tj) in pts.iter().skip(i + 1) {
+                let r = pi - pj;
+                let r2 = r.norm_squared();
+                pairs += 2.0 * ti.cross(tj).dot(&r) / (r2 * r2.sqrt());
+            }
+            let w = pi - e_top;
+            let wn = w.norm();
+            lines += 2.0 * ti.cross(&d).dot(&w) / (wn * (wn - w.dot(&d)));
+            let w = pi - e_bot;
+            let wn = w.norm();
+            lines += 2.0 * ti.cross(&d).dot(&w) / (wn * (wn + w.dot(&d)));
+        }
+        (pairs * h * h + lines * h) / (4.0 * std::f64::consts::PI)
+    };
+    let (w1, w2) = (rule(0.04 * lam), rule(0.02 * lam));
+    w2 + (w2 - w1) / 3.0
+}
+
+#[test]
+fn gauss_writhe_plus_twist_equals_the_prescribed_link() {
+    // |Wr + Tw − ΔLk| ≤ 1e-4 (the bound): the quadrature's extrapolated error is ~3e-7 (the mpmath
+    // prototype's, docs/glued_plectoneme_derivation.md §2); Tw = M3·L/(2π Kt).
+    for (method, dlk) in [(GluedMethod::Balance, 4.5), (GluedMethod::Variational, 8.6)] {
+        let (scene, p) = built(method, dlk);
+        let lam = scene.lambda_nm();
+        let wr = gauss_writhe(&p, lam);
+        let tw = p.torque_pn_nm * scene.dna.length_nm
+            / (2.0 * std::f64::consts::PI * scene.dna.twist_modulus_pn_nm2);
+        println!("{method:?}: Gauss Wr = {wr:.7}, Tw = {tw:.7}, Wr + Tw = {:.7}, ΔLk = {dlk}, loop writhe {:.7}, 2m sin α = {:.7}",
+            wr + tw, p.loop_writhe, 2.0 * p.turns * p.pitch_angle_rad.sin());
+        assert!((wr + tw - dlk).abs() < 1e-4, "{method:?}: Wr + Tw = {} vs ΔLk = {dlk}", wr + tw);
+    }
+}
+
+#[test]
+fn radius_scales_as_inverse_square_root_of_force() {
+    // Exact scaling: with L/λ and ΔLk fixed, every dimensionless quantity is the same, so r·√F is constant
+    // (L scaled with λ = √(Kb/F)); tolerance 1e-9 relative (solver residual 1e-13, well conditioned). At fixed
+    // L the helix is the universal one up to O(z3 − 1), so r ∝ F^(−1/2) holds at fixed length to that order
+    // (the paper's claim, Fig. 2a): tolerance 1e-9 + 10(z3 − 1).
+    for method in [GluedMethod::Balance, GluedMethod::Variational] {
+        let dlk = if method == GluedMethod::Balance { 4.5 } else { 8.6 };
+        let base = solve(&GluedScene::new(dna(1000.0), 1.0, dlk).unwrap(), method).unwrap();
+        for f in [0.5, 2.0, 4.0] {
+            let scaled =
+                solve(&GluedScene::new(dna(1000.0 / f64::sqrt(f)), f, dlk).unwrap(), method).unwrap();
+            let k = scaled.radius_nm * f.sqrt() / base.radius_nm;
+            assert!((k - 1.0).abs() < 1e-9, "{method:?} F = {f}: r√F ratio {k}");
+            assert!((scaled.turns / base.turns - 1.0).abs() < 1e-9);
+            let fixed_l = solve(
+                &GluedScene::new(dna(1000.0), f, dlk * (1.0 + 0.5 * (f.sqrt() - 1.0))).unwrap(),
+                method,
+            );
+            if let Ok(p) = fixed_l {
+                // the finite-length correction of the cut geometry is O(z3 − 1) (1e-11 … 1e-8 here)
+                let eps = p.ln_z3_minus_1.exp().max(base.ln_z3_minus_1.exp());
+                let dev = (p.radius_nm * f.sqrt() / base.radius_nm - 1.0).abs();
+                assert!(
+                    dev < 1e-9 + 10.0 * eps,
+                    "{method:?} F = {f} at fixed L: deviation {dev:e}, z3 − 1 = {eps:e}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn bad_input_is_a_typed_error() {
+    assert_eq!(GluedScene::new(dna(1000.0), f64::NAN, 4.5).unwrap_err().field, "force_pn");
+    assert_eq!(GluedScene::new(dna(1000.0), 1.0, -1.0).unwrap_err().field, "delta_lk");
+    assert_eq!(GluedScene::new(dna(-5.0), 1.0, 4.5).unwrap_err().field, "length_nm");
+    // ΔLk below what twist and the loop store: no plectoneme turns
+    let e = solve(&GluedScene::new(dna(1000.0), 1.0, 1.0).unwrap(), GluedMethod::Balance).unwrap_err();
+    assert!(e.to_string().contains("delta_lk"), "{e}");
+    // too short for the helices at this link
+    let e = solve(&GluedScene::new(dna(100.0), 1.0, 9.0).unwrap(), GluedMethod::Balance).unwrap_err();
+    assert!(e.to_string().contains("length_nm"), "{e}");
+}

@@ -291,3 +291,47 @@ pub fn solve(scene: &GluedScene, method: GluedMethod) -> Result<GluedPlectoneme,
         iterations: rep.iterations,
     })
 }
+
+impl GluedPlectoneme {
+    /// Position and unit tangent of the built centreline at arc length u (nm, |u| ≤ L/2, u = 0 at the
+    /// loop's apex), with λ = `lambda_nm`: loop core on [0, s1], helix H(σ) = [r cos(Aσ + B), Qσ + D,
+    /// r sin(Aσ + B)] (B, D from the cut) on [s1, s1 + L2], then the loop's tail rotated by Θ = A·L2 about the
+    /// y axis and shifted by Q·L2 along it; the other half by the two-fold symmetry (x, y, z) → (−x, y, −z).
+    pub fn centreline(&self, lambda_nm: f64, u_nm: f64) -> Result<(Vector3<f64>, Vector3<f64>), DomainError> {
+        let lam = lambda_nm;
+        let u = u_nm / lam;
+        let half = self.loop_length_nm / lam * 0.5 + self.plectoneme_length_nm / lam * 0.5;
+        if u.is_nan() || u.abs() > half * (1.0 + 1e-12) {
+            return Err(DomainError::new("GluedPlectoneme::centreline", "u_nm", u_nm, "|u| ≤ L/2"));
+        }
+        let (s1, l2) = (self.s1_nm / lam, self.plectoneme_length_nm / lam * 0.5);
+        let c = Cut::new(self.b, self.ln_z3_minus_1, s1)?;
+        let w = u.abs();
+        let (p, t) = if w <= s1 {
+            (c.end_loop.position(w)?, c.end_loop.tangent(w)?)
+        } else if w <= s1 + l2 {
+            let sig = w - s1;
+            let (bph, d) = (c.p[2].atan2(c.p[0]), c.p[1]);
+            let ph = c.a * sig + bph;
+            (
+                Vector3::new(c.r * ph.cos(), c.q * sig + d, c.r * ph.sin()),
+                Vector3::new(-c.r * c.a * ph.sin(), c.q, c.r * c.a * ph.cos()),
+            )
+        } else {
+            let th = c.a * l2;
+            let rot = |v: Vector3<f64>| {
+                Vector3::new(v[0] * th.cos() - v[2] * th.sin(), v[1], v[0] * th.sin() + v[2] * th.cos())
+            };
+            // (the loop's own half-length, which the solved L1/2 matches to the solver's tolerance)
+            let s_max = c.end_loop.half_length_nm().unwrap_or(f64::INFINITY);
+            let s = (w - l2).min(s_max);
+            (rot(c.end_loop.position(s)?) + Vector3::new(0.0, c.q * l2, 0.0), rot(c.end_loop.tangent(s)?))
+        };
+        Ok(if u >= 0.0 {
+            (p * lam, t)
+        } else {
+            // B(−u) = C2·B(u), tangent −C2·t, C2 = diag(−1, 1, −1)
+            (Vector3::new(-p[0], p[1], -p[2]) * lam, Vector3::new(t[0], -t[1], t[2]))
+        })
+    }
+}
