@@ -105,9 +105,11 @@ impl Chart {
         );
         let axis_ticks = |lo: f64, hi: f64, log: bool| -> Vec<(f64, String)> {
             if log {
+                // decades and their 2× and 5× marks, labelled with their values
                 ((lo.floor() as i32)..=(hi.ceil() as i32))
-                    .filter(|e| (*e as f64) >= lo && (*e as f64) <= hi)
-                    .map(|e| (10f64.powi(e), format!("1e{e}")))
+                    .flat_map(|e| [1.0, 2.0, 5.0].map(|k| k * 10f64.powi(e)))
+                    .filter(|v| v.log10() >= lo && v.log10() <= hi)
+                    .map(|v| (v, format!("{v}")))
                     .collect()
             } else {
                 nice_ticks(lo, hi).into_iter().map(|t| (t, format!("{t}"))).collect()
@@ -167,9 +169,9 @@ impl Chart {
             let _ = writeln!(
                 s,
                 r#"<line x1="{:.1}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{color}" stroke-width="2"{dash}/><text x="{:.1}" y="{:.1}">{}</text>"#,
-                ml + pw - 150.0,
-                ml + pw - 128.0,
-                ml + pw - 122.0,
+                ml + pw - 250.0,
+                ml + pw - 228.0,
+                ml + pw - 222.0,
                 ly + 4.0,
                 esc(&ser.name)
             );
