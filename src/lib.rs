@@ -9,11 +9,13 @@
 //!   num-dual's [`DualNum`](num_dual::DualNum) so that derivatives are exact.
 //! * [`rod`]: closed-form equilibria of the Kirchhoff rod (the localizing end loop).
 //! * [`params`]: validated physical parameters and derived quantities.
+//! * [`energy`]: the free energy G, one type per term, written once over dual numbers.
 //! * [`plectoneme`]: plectoneme constructions (the paper's glued plectoneme; balance and variational methods).
 //! * [`solve`]: the constrained minimizer (argmin solver, exact derivatives from num-dual).
 //! * [`plot`]: small SVG line charts for the command line and the examples.
 #![warn(missing_docs)]
 
+pub mod energy;
 pub mod error;
 pub mod params;
 pub mod plectoneme;
@@ -23,3 +25,4 @@ pub mod solve;
 pub mod special;
 
 pub use error::{DomainError, ParameterError, SolveError};
+pub use plectoneme::glued::minimize_free_energy;

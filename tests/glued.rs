@@ -212,3 +212,29 @@ fn bad_input_is_a_typed_error() {
     let e = solve(&GluedScene::new(dna(100.0), 1.0, 9.0).unwrap(), GluedMethod::Balance).unwrap_err();
     assert!(e.to_string().contains("length_nm"), "{e}");
 }
+
+#[test]
+fn free_energy_minimum_of_the_glued_family_is_the_plain_end_loop() {
+    // Independent reference: the mpmath prototype's SLSQP minimum (docs/glued_plectoneme_derivation.md §5):
+    // F = 1 pN, L = 1000 nm, ΔLk = 4.5: b = 0.7053864461, G = −774.48642898 pN nm, at m = 0.
+    // Tolerances: G to 1e-9 relative and b to 1e-8 (the reference's printed digits); m below 1e-10 (the
+    // boundary value 0 reached through m = μ²); KKT ≤ 1e-9 and a positive-definite reduced Hessian.
+    use plectoneme::energy::Terms;
+    use plectoneme::solve::SqpOptions;
+    let scene = GluedScene::new(dna(1000.0), 1.0, 4.5).unwrap();
+    let eq = plectoneme::minimize_free_energy(&scene, Terms::default(), SqpOptions::default()).unwrap();
+    println!(
+        "G = {} pN nm, b = {}, m = {:e}, KKT {:e}, c {:e}, λmin {:e}, iters {} ({}); eq 25 residual {:.3}, eq 17 residual {:.3}; terms {:?}",
+        eq.free_energy_pn_nm, eq.state.b, eq.state.turns, eq.kkt_residual, eq.constraint_residual,
+        eq.reduced_hessian_min_eigenvalue, eq.iterations, eq.termination, eq.pitch_angle_residual,
+        eq.balance_residual, eq.terms
+    );
+    assert!((eq.free_energy_pn_nm / -774.48642898 - 1.0).abs() < 1e-9, "G = {}", eq.free_energy_pn_nm);
+    assert!((eq.state.b - 0.7053864461).abs() < 1e-8, "b = {}", eq.state.b);
+    assert!(eq.state.turns < 1e-10);
+    assert!(eq.kkt_residual <= 1e-9 && eq.reduced_hessian_min_eigenvalue > 0.0);
+    // The paper's claim (the minimizer satisfies eq 25) does not hold: the residual is O(1).
+    assert!(eq.pitch_angle_residual.abs() > 0.1);
+    let sum: f64 = eq.terms.iter().map(|t| t.1).sum();
+    assert!((sum / eq.free_energy_pn_nm - 1.0).abs() < 1e-12);
+}

@@ -335,3 +335,133 @@ impl GluedPlectoneme {
         })
     }
 }
+
+/// The free-energy minimum found by [`minimize_free_energy`].
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Equilibrium {
+    /// The configuration (same fields as the balance/variational solutions).
+    pub state: GluedPlectoneme,
+    /// G in pN·nm.
+    pub free_energy_pn_nm: f64,
+    /// Each enabled term's value in pN·nm.
+    pub terms: Vec<(String, f64)>,
+    /// Scaled KKT residual ‖∇G + Jᵀλ‖∞/max(1, ‖∇G‖∞).
+    pub kkt_residual: f64,
+    /// ‖c‖∞ of the constraints (tangency, link, length, loop ends).
+    pub constraint_residual: f64,
+    /// Smallest eigenvalue of the Hessian of the Lagrangian on the constraints' null space (> 0: a minimum).
+    pub reduced_hessian_min_eigenvalue: f64,
+    /// The corrected pitch-angle equation (eq 25) at the minimizer, from its closed form.
+    pub pitch_angle_residual: f64,
+    /// The corrected balance equation (eq 17) at the minimizer.
+    pub balance_residual: f64,
+    /// SQP iterations.
+    pub iterations: u64,
+    /// argmin's termination reason.
+    pub termination: String,
+}
+
+/// The constrained free-energy problem of the glued family: unknowns y = (b, ℓ/100, s1, μ, L1/L) with
+/// m = μ² (so that the boundary m = 0, the plectoneme-free end loop, is an interior point), objective G/L̃,
+/// constraints [eq 13, link, length, loop ends].
+struct GluedEnergy<'a> {
+    scene: &'a GluedScene,
+    terms: crate::energy::Terms,
+}
+
+impl GluedEnergy<'_> {
+    fn state<D: DualNum<f64> + Copy>(
+        &self,
+        y: &SVector<D, 5>,
+    ) -> Result<crate::energy::GluedState<D>, SolveError> {
+        let lt = self.scene.l_tilde();
+        let cut = Cut::new(y[0], y[1] * ELL_SCALE, y[2])?;
+        Ok(crate::energy::GluedState {
+            cut,
+            turns: y[3] * y[3],
+            loop_length: y[4] * lt,
+            length: lt,
+            kt: self.scene.kt(),
+        })
+    }
+}
+
+impl crate::solve::ConstrainedProblem<5, 4> for GluedEnergy<'_> {
+    fn objective<D: DualNum<f64> + Copy>(&self, y: &SVector<D, 5>) -> Result<D, SolveError> {
+        Ok(self.terms.total(&self.state(y)?)? / self.scene.l_tilde())
+    }
+    fn constraints<D: DualNum<f64> + Copy>(&self, y: &SVector<D, 5>) -> Result<SVector<D, 4>, SolveError> {
+        let mut z = *y;
+        z[3] = y[3] * y[3];
+        let r = residuals(self.scene, GluedMethod::Balance, &z)?;
+        Ok(SVector::from([r[0], r[2], r[3], r[4]]))
+    }
+    fn bounds(&self) -> (SVector<f64, 5>, SVector<f64, 5>) {
+        // b: the tangency point exists for b ≲ 1.18; s1 on the outer lobe; ℓ = ln(z3 − 1) ∈ (−700, −1)
+        (SVector::from([0.02, -7.0, 0.05, -10.0, 0.0]), SVector::from([1.18, -0.01, 12.0, 10.0, 1.5]))
+    }
+}
+
+/// Minimize the zero-temperature free energy G (the sum of `terms`) over the glued family at the scene's
+/// force and link, under the constraints (tangency eq 13, link, length, loop ends eq 18b), with argmin's
+/// executor running the exact-Hessian SQP of [`crate::solve::sqp`] from the balance solution.
+///
+/// The result is what the free energy says, not what the paper assumes: on the glued family G decreases
+/// towards m = 0, so the minimum is the end loop without plectoneme (m → 0), and neither eq 17 nor eq 25 holds
+/// there (both residuals are reported). See `docs/glued_plectoneme_derivation.md` §5.
+pub fn minimize_free_energy(
+    scene: &GluedScene,
+    terms: crate::energy::Terms,
+    options: crate::solve::SqpOptions,
+) -> Result<Equilibrium, SolveError> {
+    let start = solve(scene, GluedMethod::Balance)?;
+    let lam = scene.lambda_nm();
+    let lt = scene.l_tilde();
+    let y0 = SVector::from([
+        start.b,
+        start.ln_z3_minus_1 / ELL_SCALE,
+        start.s1_nm / lam,
+        start.turns.sqrt(),
+        start.loop_length_nm / lam / lt,
+    ]);
+    let problem = GluedEnergy { scene, terms };
+    let rep = crate::solve::minimize(&problem, y0, options)?;
+    let y = rep.x;
+    let (b, ell, s1, m, l1) = (y[0], y[1] * ELL_SCALE, y[2], y[3] * y[3], y[4] * lt);
+    let c = Cut::new(b, ell, s1)?;
+    let st = problem.state(&y)?;
+    let e = lam * scene.force_pn; // energy unit F·λ in pN·nm
+    let terms_v =
+        terms.contributions(&st)?.into_iter().map(|(n, v)| (n.to_string(), v * e)).collect::<Vec<_>>();
+    let mut z = y;
+    z[3] = m;
+    let res = residuals(scene, GluedMethod::Balance, &z)?;
+    Ok(Equilibrium {
+        state: GluedPlectoneme {
+            method: GluedMethod::Balance,
+            b,
+            torque_pn_nm: b * scene.dna.bend_modulus_pn_nm2 / lam,
+            z1: c.end_loop.z1(),
+            ln_z3_minus_1: ell,
+            s1_nm: s1 * lam,
+            turns: m,
+            loop_length_nm: l1 * lam,
+            plectoneme_length_nm: 2.0 * c.helix_length(m) * lam,
+            radius_nm: c.r * lam,
+            pitch_angle_rad: c.alpha,
+            loop_writhe: c.end_loop.writhe(),
+            extension_nm: (l1 - c.end_loop.extension_deficit_nm()) * lam,
+            residuals: [res[0], res[1], res[2], res[3], res[4]],
+            iterations: 0,
+        },
+        free_energy_pn_nm: rep.objective * lt * e,
+        terms: terms_v,
+        kkt_residual: rep.kkt_residual,
+        constraint_residual: rep.constraint_residual,
+        reduced_hessian_min_eigenvalue: rep.reduced_hessian_min_eigenvalue,
+        pitch_angle_residual: c.pitch_residual(),
+        balance_residual: c.balance_residual(),
+        iterations: rep.iterations,
+        termination: rep.termination,
+    })
+}

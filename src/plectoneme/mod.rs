@@ -5,4 +5,4 @@
 //!   pitch-angle equation (eq 25).
 pub mod glued;
 
-pub use glued::{Cut, GluedMethod, GluedPlectoneme, GluedScene};
+pub use glued::{minimize_free_energy, Cut, Equilibrium, GluedMethod, GluedPlectoneme, GluedScene};
