@@ -268,8 +268,18 @@ pub fn solve(scene: &GluedScene, method: GluedMethod) -> Result<GluedPlectoneme,
     let y0 = SVector::from([b, ell / ELL_SCALE, s1, m, l1 / lt]);
     let f = |y: SVector<DualSVec64<5>, 5>| residuals(scene, method, &y);
     let rep = newton(f, y0, 1e-13, 60)?;
-    let y = rep.x;
-    let res = residuals(scene, method, &y)?;
+    report(scene, method, &rep.x, rep.iterations)
+}
+
+/// The solution in physical units from the unknowns y = (b, ℓ/100, s1, m, L1/L) (m itself, not μ).
+fn report(
+    scene: &GluedScene,
+    method: GluedMethod,
+    y: &SVector<f64, 5>,
+    iterations: usize,
+) -> Result<GluedPlectoneme, SolveError> {
+    let res = residuals(scene, method, y)?;
+    let lt = scene.l_tilde();
     let (b, ell, s1, m, l1) = (y[0], y[1] * ELL_SCALE, y[2], y[3], y[4] * lt);
     let c = Cut::new(b, ell, s1)?;
     let lam = scene.lambda_nm();
@@ -288,7 +298,7 @@ pub fn solve(scene: &GluedScene, method: GluedMethod) -> Result<GluedPlectoneme,
         loop_writhe: c.end_loop.writhe(),
         extension_nm: (l1 - c.end_loop.extension_deficit_nm()) * lam,
         residuals: [res[0], res[1], res[2], res[3], res[4]],
-        iterations: rep.iterations,
+        iterations,
     })
 }
 
@@ -427,33 +437,15 @@ pub fn minimize_free_energy(
     let problem = GluedEnergy { scene, terms };
     let rep = crate::solve::minimize(&problem, y0, options)?;
     let y = rep.x;
-    let (b, ell, s1, m, l1) = (y[0], y[1] * ELL_SCALE, y[2], y[3] * y[3], y[4] * lt);
-    let c = Cut::new(b, ell, s1)?;
+    let c = Cut::new(y[0], y[1] * ELL_SCALE, y[2])?;
     let st = problem.state(&y)?;
     let e = lam * scene.force_pn; // energy unit F·λ in pN·nm
     let terms_v =
         terms.contributions(&st)?.into_iter().map(|(n, v)| (n.to_string(), v * e)).collect::<Vec<_>>();
     let mut z = y;
-    z[3] = m;
-    let res = residuals(scene, GluedMethod::Balance, &z)?;
+    z[3] = y[3] * y[3]; // m = μ²
     Ok(Equilibrium {
-        state: GluedPlectoneme {
-            method: GluedMethod::Balance,
-            b,
-            torque_pn_nm: b * scene.dna.bend_modulus_pn_nm2 / lam,
-            z1: c.end_loop.z1(),
-            ln_z3_minus_1: ell,
-            s1_nm: s1 * lam,
-            turns: m,
-            loop_length_nm: l1 * lam,
-            plectoneme_length_nm: 2.0 * c.helix_length(m) * lam,
-            radius_nm: c.r * lam,
-            pitch_angle_rad: c.alpha,
-            loop_writhe: c.end_loop.writhe(),
-            extension_nm: (l1 - c.end_loop.extension_deficit_nm()) * lam,
-            residuals: [res[0], res[1], res[2], res[3], res[4]],
-            iterations: 0,
-        },
+        state: report(scene, GluedMethod::Balance, &z, 0)?,
         free_energy_pn_nm: rep.objective * lt * e,
         terms: terms_v,
         kkt_residual: rep.kkt_residual,
