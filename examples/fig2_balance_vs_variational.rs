@@ -8,9 +8,11 @@
 //!
 //! Run: `cargo run --release --example fig2_balance_vs_variational` → table on stdout, `out/fig2.csv`,
 //! `out/fig2_radius.svg`, `out/fig2_length_turns.svg`.
+use plectoneme::energy::{GluedState, Terms};
 use plectoneme::params::Dna;
 use plectoneme::plectoneme::glued::{solve, universal_helix, Cut, GluedMethod, GluedScene};
 use plectoneme::plot::{Chart, Series};
+use plectoneme::solve::SqpOptions;
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 
@@ -25,6 +27,15 @@ fn delta_lk_for_fraction(f: f64, l: f64, method: GluedMethod, frac: f64) -> f64 
     let m = frac * lt / 2.0 / c.helix_length(1.0);
     let dlk = b * lt / (2.0 * PI * KT / KB) + c.end_loop.writhe() + 2.0 * m * c.alpha.sin();
     (dlk * 10.0).round() / 10.0
+}
+
+/// G (pN nm) of a solved glued plectoneme, from the library's terms (docs/model.md §3).
+fn balance_energy(p: &plectoneme::plectoneme::GluedPlectoneme, f: f64, l: f64) -> f64 {
+    let lam = (KB / f).sqrt();
+    let cut = Cut::new(p.b, p.ln_z3_minus_1, p.s1_nm / lam).expect("cut");
+    let st =
+        GluedState { cut, turns: p.turns, loop_length: p.loop_length_nm / lam, length: l / lam, kt: KT / KB };
+    Terms::default().total(&st).expect("energy") * f * lam
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -78,6 +89,29 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 turns_series[k].push((f, p.turns));
                 pair.push(p);
             }
+            // minimize_free_energy at the balance method's ΔLk: the glued family's free-energy minimum
+            let dlk = delta_lk_for_fraction(f, l, GluedMethod::Balance, 0.4);
+            let dna = Dna { length_nm: l, bend_modulus_pn_nm2: KB, twist_modulus_pn_nm2: KT };
+            let eq = plectoneme::minimize_free_energy(
+                &GluedScene::new(dna, f, dlk)?,
+                Terms::default(),
+                SqpOptions::default(),
+            )?;
+            println!(
+                "{f:>5} {l:>6} {:>12} {dlk:>6.1} {:>9} {:>8} {:>8.1e} {:>9.2} {:>9.4} {:>9.2}   G = {:.4} pN nm (balance plectoneme: {:.4}), eq 25 residual {:.3}",
+                "min G", "—", "—", eq.state.turns, eq.state.plectoneme_length_nm, eq.state.torque_pn_nm, eq.state.extension_nm,
+                eq.free_energy_pn_nm, balance_energy(&pair[0], f, l), eq.pitch_angle_residual
+            );
+            writeln!(
+                csv,
+                "{f},{l},minimize_free_energy,{dlk},,,{},{},{},{},{:e},{}",
+                eq.state.turns,
+                eq.state.plectoneme_length_nm,
+                eq.state.torque_pn_nm,
+                eq.state.extension_nm,
+                eq.kkt_residual,
+                eq.iterations
+            )?;
             let (b, v) = (&pair[0], &pair[1]);
             ratios.push((
                 v.radius_nm / b.radius_nm,
@@ -112,8 +146,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     println!(
-        "minimize_free_energy: on the glued family the constrained free energy has no interior minimum (it falls \
-         monotonically to the plectoneme-free end loop, m = 0), see docs/glued_plectoneme_derivation.md §5"
+        "minimize_free_energy (rows \"min G\", at the balance ΔLk): on the glued family G falls monotonically to the \
+         plectoneme-free end loop (m → 0), below the balance plectoneme's G; neither eq 17 nor eq 25 holds there \
+         (docs/model.md §3)"
     );
 
     std::fs::create_dir_all("out")?;
