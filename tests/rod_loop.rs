@@ -188,3 +188,47 @@ fn bad_input_is_a_typed_error_naming_the_argument() {
         assert!(v.is_finite());
     }
 }
+
+#[test]
+fn lifted_large_duals_match_direct_small_duals() {
+    // For large dual types the end loop's elliptic functions are lifted from a 4-variable second-order dual
+    // by the chain rule (special::lift); small types (HyperDual64) run the algorithms directly. Both give the
+    // exact gradient and Hessian, so they must agree to round-off (1e-12 relative to the entry's scale).
+    use nalgebra::SVector;
+    use num_dual::{hessian, second_partial_derivative, Dual2SVec64, HyperDual64};
+    let x0 = SVector::from([7.3, 28.0, 0.05, 2.0, 205.0, 0.0, 0.0]); // s, M3, z3−1, F, Kb, dummies
+    let pos = |v: SVector<Dual2SVec64<7>, 7>| {
+        let l = EndLoop::new(v[3], v[4], v[1], v[2]).unwrap();
+        let p = l.position(v[0] + v[5] * 0.0).unwrap();
+        p[0] + p[1] * 0.7 + p[2] * 0.3 + v[6] * 0.0
+    };
+    let (f, g, h) = hessian(pos, &x0);
+    let small = |i: usize, j: usize| {
+        second_partial_derivative(
+            |(a, b): (HyperDual64, HyperDual64)| {
+                let mut v: [HyperDual64; 7] = std::array::from_fn(|k| HyperDual64::from(x0[k]));
+                v[i] += a - x0[i];
+                v[j] += b - x0[j];
+                let l = EndLoop::new(v[3], v[4], v[1], v[2]).unwrap();
+                let p = l.position(v[0]).unwrap();
+                p[0] + p[1] * 0.7 + p[2] * 0.3
+            },
+            (x0[i], x0[j]),
+        )
+    };
+    for i in 0..5 {
+        for j in 0..5 {
+            let (f2, gi, gj, hij) = small(i, j);
+            let scale = |a: f64| a.abs().max(1e-3);
+            assert!((f - f2).abs() <= 1e-13 * scale(f2));
+            assert!((g[i] - gi).abs() <= 1e-12 * scale(gi), "g[{i}] {} vs {gi}", g[i]);
+            assert!((g[j] - gj).abs() <= 1e-12 * scale(gj));
+            assert!(
+                (h[(i, j)] - hij).abs()
+                    <= 1e-12 * scale(hij).max(scale(h[(i, i)]).sqrt() * scale(h[(j, j)]).sqrt()),
+                "h[{i},{j}] {} vs {hij}",
+                h[(i, j)]
+            );
+        }
+    }
+}

@@ -87,6 +87,24 @@ struct Point<D> {
     pi: D,
 }
 
+/// sn, cn, dn, E(am v) and Π(n; am v) at v = βs/λ (|v| ≤ K), in the finite or the homoclinic form. In the
+/// homoclinic form Π = [v + √ν·atan(√ν·tanh v)]/(1 + ν) with ν = −n (since (1 + z1)/2 = 1/(1 + ν)).
+fn point_formulas<D: DualNum<f64> + Copy>(v: D, m: D, m1: D, n: D, homoclinic: bool) -> Point<D> {
+    if homoclinic {
+        let (t, sech) = (v.tanh(), v.cosh().recip());
+        let nu = -n;
+        let sq = nu.sqrt();
+        let pi = (v + sq * (sq * t).atan()) / (nu + 1.0);
+        Point { sn: t, cn: sech, dn: sech, e: t, pi }
+    } else {
+        let j = jacobi_unchecked(v, m, m1);
+        let cn = if j.cn.re() < 0.0 { D::zero() } else { j.cn };
+        let e = e_scd(j.sn, cn, j.dn, m, m1);
+        let pi = pi_scd(n, j.sn, cn, j.dn);
+        Point { sn: j.sn, cn, dn: j.dn, e, pi }
+    }
+}
+
 impl<D: DualNum<f64> + Copy> EndLoop<D> {
     /// The loop for force F (pN), bending modulus Kb (pN·nm²), twist moment M3 (pN·nm) and z3 − 1 ≥ 0 (the
     /// complementary form of z3; 0 gives the homoclinic loop). Then z1 = b²/(1 + z3) − 1, which must lie in
@@ -251,20 +269,15 @@ impl<D: DualNum<f64> + Copy> EndLoop<D> {
     fn point_in(&self, s: D, homoclinic: bool) -> Point<D> {
         let v = self.beta * s / self.lambda;
         let n = -self.nu();
-        if homoclinic {
-            let (t, sech) = (v.tanh(), v.cosh().recip());
-            let nu = self.nu();
-            let sq = nu.sqrt();
-            let pi = (v + sq * (sq * t).atan()) * self.one_plus_z1 * 0.5;
-            Point { sn: t, cn: sech, dn: sech, e: t, pi }
-        } else {
-            // |v| ≤ K is guaranteed by check_s, so the amplitude lies in [−π/2, π/2].
-            let j = jacobi_unchecked(v, self.m, self.m1);
-            let cn = if j.cn.re() < 0.0 { D::zero() } else { j.cn };
-            let e = e_scd(j.sn, cn, j.dn, self.m, self.m1);
-            let pi = pi_scd(n, j.sn, cn, j.dn);
-            Point { sn: j.sn, cn, dn: j.dn, e, pi }
+        if crate::special::lift::worth_lifting::<D, 4>() {
+            // (sn, cn, dn, E, Π) as functions of (v, m, m1, n), lifted to D by the chain rule (special::lift)
+            let [sn, cn, dn, e, pi] = crate::special::lift::lift([v, self.m, self.m1, n], |[v, m, m1, n]| {
+                let p = point_formulas(v, m, m1, n, homoclinic);
+                [p.sn, p.cn, p.dn, p.e, p.pi]
+            });
+            return Point { sn, cn, dn, e, pi };
         }
+        point_formulas(v, self.m, self.m1, n, homoclinic)
     }
 
     /// z(s) = Z′(s) = cos θ (paper eq 7 corrected), formed as 1 − (1 − z1)cn².

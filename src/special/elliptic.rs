@@ -13,6 +13,7 @@
 //! For |φ| > π/2 the quasi-periodicity F(φ + jπ) = F(φ) + 2jK (likewise E, Π) reduces φ to [−π/2, π/2].
 //! Π is the integral ∫₀^φ dθ / ((1 − n sin²θ) √(1 − m sin²θ)) (A&S / mpmath sign convention for n).
 use super::carlson::{ln0, rd, rd_roots, rf, rf_roots, rj, rj_roots};
+use super::lift::{lift, worth_lifting};
 use crate::error::DomainError;
 use num_dual::DualNum;
 use std::f64::consts::PI;
@@ -117,6 +118,9 @@ const LOG_SERIES: [(f64, f64); 7] = [
 
 /// K from the complementary parameter, unchecked (m1 > 0).
 pub(crate) fn k_comp<D: DualNum<f64> + Copy>(m1: D) -> D {
+    if worth_lifting::<D, 1>() {
+        return lift([m1], |[x]| [k_comp(x)])[0];
+    }
     if m1.re() < LOG_EXPANSION_M1 {
         let l = -ln0(m1) * 0.5 + 4f64.ln();
         return LOG_SERIES.iter().rev().fold(D::zero(), |acc, &(a, b)| acc * m1 + (l - b) * a);
@@ -126,6 +130,9 @@ pub(crate) fn k_comp<D: DualNum<f64> + Copy>(m1: D) -> D {
 
 /// E from the complementary parameter, unchecked (m1 ≥ 0).
 pub(crate) fn e_comp<D: DualNum<f64> + Copy>(m1: D) -> D {
+    if worth_lifting::<D, 1>() {
+        return lift([m1], |[x]| [e_comp(x)])[0];
+    }
     if m1.re() == 0.0 {
         return D::one() + m1 * 0.0;
     }
@@ -143,6 +150,9 @@ pub(crate) fn e_comp<D: DualNum<f64> + Copy>(m1: D) -> D {
 
 /// Π(n|m) from the complementary parameter, unchecked (m1 > 0, n < 1).
 pub(crate) fn pi_comp<D: DualNum<f64> + Copy>(n: D, m1: D) -> D {
+    if worth_lifting::<D, 2>() {
+        return lift([n, m1], |[a, b]| [pi_comp(a, b)])[0];
+    }
     rf(D::zero(), m1, D::one()) + n * rj(D::zero(), m1, D::one(), -n + 1.0) / 3.0
 }
 

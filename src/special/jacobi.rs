@@ -270,6 +270,13 @@ fn check(f: &'static str, u: f64, m: f64, m1: f64) -> Result<(), DomainError> {
 
 /// sn, cn, dn without argument checks (u finite, m + m1 = 1, m1 ∈ [0, 1]).
 pub(crate) fn jacobi_unchecked<D: DualNum<f64> + Copy>(u: D, m: D, m1: D) -> Jacobi<D> {
+    if super::lift::worth_lifting::<D, 3>() {
+        let [sn, cn, dn] = super::lift::lift([u, m, m1], |[u, m, m1]| {
+            let j = jacobi_unchecked(u, m, m1);
+            [j.sn, j.cn, j.dn]
+        });
+        return Jacobi { sn, cn, dn };
+    }
     if m1.re() == 0.0 {
         return hyperbolic(u, m1);
     }

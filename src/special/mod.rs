@@ -15,6 +15,7 @@ pub mod bessel;
 pub mod carlson;
 pub mod elliptic;
 pub mod jacobi;
+pub(crate) mod lift;
 
 pub use bessel::BesselK;
 pub use carlson::Carlson;
