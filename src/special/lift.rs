@@ -32,8 +32,8 @@ pub(crate) fn lift<D: DualNum<f64> + Copy, const K: usize, const O: usize>(
     let delta: [D; K] = std::array::from_fn(|i| args[i] - D::from(args[i].re()));
     std::array::from_fn(|o| {
         let y = &out[o];
-        let g = y.v1.clone().unwrap_generic(nalgebra::Const::<1>, nalgebra::Const::<K>);
-        let h = y.v2.clone().unwrap_generic(nalgebra::Const::<K>, nalgebra::Const::<K>);
+        let g = y.v1.unwrap_generic(nalgebra::Const::<1>, nalgebra::Const::<K>);
+        let h = y.v2.unwrap_generic(nalgebra::Const::<K>, nalgebra::Const::<K>);
         let mut acc = D::from(y.re);
         for i in 0..K {
             if g[i] != 0.0 {
