@@ -1,91 +1,182 @@
-//! `plectoneme`: the command-line tool. Until the plectoneme solver lands, the default job computes the
-//! localizing end loop of the default molecule (the paper's Fig. 5a conditions) at the paper's critical torque
-//! √(2·Kb·F), fitted to the molecule's length, prints it, and writes a table and a plot.
+//! `plectoneme`: the command-line tool. The default job (what `cargo run --release` does) computes the default
+//! scene — the paper's Fig. 5a conditions, L = 1430 nm, Kb = 175, Kt = 411 pN·nm², F = 3 pN, 0.14 M — as a
+//! zero-temperature rotation-extension curve of the glued model: at each added link, the plectoneme-free end
+//! loop (the free-energy minimum of the glued family), and the glued plectoneme by the balance (corrected eq 17)
+//! and variational (corrected eq 25) closures where they exist. It prints a table and writes a CSV and two plots.
+//! (The thermal model and the command-line options come with later work.)
 use plectoneme::params::{Conditions, Derived, Dna};
+use plectoneme::plectoneme::glued::{loop_state, solve, straight_state, GluedMethod, GluedScene};
 use plectoneme::plot::{Chart, Series};
-use plectoneme::rod::EndLoop;
 use std::fmt::Write as _;
 use std::path::Path;
 use std::process::ExitCode;
 
 fn run() -> Result<(), Box<dyn std::error::Error>> {
+    let t0 = std::time::Instant::now();
     let dna = Dna::default();
     let cond = Conditions::default();
     let derived = Derived::new(&dna, &cond)?;
-    let (f, kb) = (cond.force_pn, dna.bend_modulus_pn_nm2);
-    let m3 = (2.0 * kb * f).sqrt();
-    let lp = EndLoop::with_length(f, kb, m3, dna.length_nm)?;
-    let lambda = lp.lambda_nm();
-    let (_, m1) = lp.parameter();
-
-    println!("plectoneme {} — end loop of the default molecule", env!("CARGO_PKG_VERSION"));
+    let f = cond.force_pn;
     println!(
-        "molecule: L = {} nm, Kb = {} pN·nm², Kt = {} pN·nm²; F = {} pN, salt {} M, T = {} K (kT = {:.4} pN·nm)",
-        dna.length_nm,
-        kb,
-        dna.twist_modulus_pn_nm2,
-        f,
-        cond.salt_molar,
-        cond.temperature_k,
-        derived.kt_pn_nm
+        "plectoneme {} — default scene (the paper's Fig. 5a conditions), zero temperature",
+        env!("CARGO_PKG_VERSION")
     );
-    println!("twist moment M3 = √(2·Kb·F) = {m3:.4} pN·nm (b = M3·λ/Kb = {:.6})", lp.b());
-    println!("λ = √(Kb/F) = {lambda:.4} nm; loop fitted to L1 = L: z1 = {:.9}, z3 − 1 = {:.3e}, m1 = {m1:.3e}, form {:?}",
-        lp.z1(), lp.z3_minus_1(), lp.form());
     println!(
-        "loop: writhe {:.6}, extension deficit {:.4} nm (extension {:.4} nm), bending energy {:.4} pN·nm ({:.3} kT)",
-        lp.writhe(),
-        lp.extension_deficit_nm(),
-        dna.length_nm - lp.extension_deficit_nm(),
-        lp.bending_energy_pn_nm(),
-        lp.bending_energy_pn_nm() / derived.kt_pn_nm
+        "molecule L = {} nm, Kb = {} pN·nm², Kt = {} pN·nm²; F = {f} pN, salt {} M, T = {} K (kT = {:.4} pN·nm, λ = {:.3} nm)",
+        dna.length_nm, dna.bend_modulus_pn_nm2, dna.twist_modulus_pn_nm2, cond.salt_molar, cond.temperature_k,
+        derived.kt_pn_nm, derived.lambda_nm
     );
-
-    // Table over the loop's core |βs/λ| ≤ 8 plus the whole molecule at coarser spacing.
-    let half = lp.half_length_nm().unwrap_or(0.5 * dna.length_nm).min(0.5 * dna.length_nm);
-    let core = (5.0 * lambda / lp.beta()).min(half);
-    let mut csv = String::from(
-        "# end loop of the default molecule (plectoneme, see README); units nm, 1/nm, pN·nm\n\
-         s_nm,x_nm,y_nm,z_nm,tangent_z,curvature_per_nm,moment_x_pn_nm,moment_y_pn_nm\n",
+    let mut csv = format!(
+        "# plectoneme {} default scene: L = {} nm, Kb = {}, Kt = {} pN nm^2, F = {f} pN, zero temperature (glued model)\n\
+         # states: straight = twisted straight rod; loop = plectoneme-free end loop (free-energy minimum of the glued family); balance, variational = glued plectoneme\n\
+         turns,state,extension_nm,torque_pn_nm,radius_nm,pitch_angle_deg,plectoneme_turns,plectoneme_length_nm,free_energy_pn_nm\n",
+        env!("CARGO_PKG_VERSION"), dna.length_nm, dna.bend_modulus_pn_nm2, dna.twist_modulus_pn_nm2
     );
-    let mut xz = Vec::new();
-    let mut yz = Vec::new();
-    let n = 400;
+    let mut ext: [Vec<(f64, f64)>; 4] = Default::default();
+    let mut torque: [Vec<(f64, f64)>; 4] = Default::default();
+    let mut failed = Vec::new();
+    let mut lowest: Vec<(f64, &str, f64)> = Vec::new();
     println!(
-        "\n{:>10} {:>10} {:>10} {:>11} {:>10} {:>12}",
-        "s (nm)", "X (nm)", "Y (nm)", "Z (nm)", "Z′", "κ (1/nm)"
+        "\n{:>6} {:>12} {:>10} {:>10} {:>8} {:>7} {:>7} {:>9} {:>11}",
+        "turns", "state", "ext (nm)", "M3 (pN nm)", "r (nm)", "α (°)", "m", "2L2 (nm)", "G (pN nm)"
     );
-    for i in 0..=n {
-        let s = -core + 2.0 * core * i as f64 / n as f64;
-        let p = lp.position(s)?;
-        let t = lp.tangent(s)?;
-        let k = lp.curvature(s)?;
-        let m = lp.moment(s)?;
-        writeln!(csv, "{s},{},{},{},{},{k},{},{}", p[0], p[1], p[2], t[2], m[0], m[1])?;
-        xz.push((p[2], p[0]));
-        yz.push((p[2], p[1]));
-        if i % 40 == 0 {
-            println!("{s:>10.3} {:>10.4} {:>10.4} {:>11.4} {:>10.6} {k:>12.6}", p[0], p[1], p[2], t[2]);
+    let n = 120;
+    for i in 1..=n {
+        let dlk = 0.25 * i as f64;
+        let scene = GluedScene::new(dna, f, dlk)?;
+        let mut best: Option<(&str, f64)> = None;
+        let mut keep = |name: &'static str, g: f64| {
+            if best.is_none_or(|b| g < b.1) {
+                best = Some((name, g));
+            }
+        };
+        if let Ok((m3, g)) = straight_state(&scene) {
+            writeln!(csv, "{dlk},straight,{},{m3},,,0,0,{g}", dna.length_nm)?;
+            ext[3].push((dlk, dna.length_nm));
+            torque[3].push((dlk, m3));
+            keep("straight", g);
+            if i % 8 == 0 {
+                println!(
+                    "{dlk:>6.2} {:>12} {:>10.2} {m3:>10.3} {:>8} {:>7} {:>7} {:>9} {g:>11.2}",
+                    "straight", dna.length_nm, "", "", "0", "0"
+                );
+            }
+        }
+        match loop_state(&scene) {
+            Ok(s) => {
+                keep("loop", s.free_energy_pn_nm);
+                writeln!(
+                    csv,
+                    "{dlk},loop,{},{},,,0,0,{}",
+                    s.extension_nm, s.torque_pn_nm, s.free_energy_pn_nm
+                )?;
+                ext[0].push((dlk, s.extension_nm));
+                torque[0].push((dlk, s.torque_pn_nm));
+                if i % 8 == 0 {
+                    println!(
+                        "{dlk:>6.2} {:>12} {:>10.2} {:>10.3} {:>8} {:>7} {:>7} {:>9} {:>11.2}",
+                        "loop", s.extension_nm, s.torque_pn_nm, "", "", "0", "0", s.free_energy_pn_nm
+                    );
+                }
+            }
+            // outside its existence range the loop state is a typed domain error, not a failure
+            Err(plectoneme::SolveError::Domain(_)) => {}
+            Err(e) => failed.push(format!("turns {dlk}, loop: {e}")),
+        }
+        for (k, method) in [(1, GluedMethod::Balance), (2, GluedMethod::Variational)] {
+            // the glued plectoneme exists only between its first turn and the length limit
+            if let Ok(p) = solve(&scene, method) {
+                let lam = derived.lambda_nm;
+                let st = plectoneme::energy::GluedState {
+                    cut: plectoneme::plectoneme::Cut::new(p.b, p.ln_z3_minus_1, p.s1_nm / lam)?,
+                    turns: p.turns,
+                    loop_length: p.loop_length_nm / lam,
+                    length: dna.length_nm / lam,
+                    kt: dna.twist_modulus_pn_nm2 / dna.bend_modulus_pn_nm2,
+                };
+                let g = plectoneme::energy::Terms::default().total(&st)? * lam * f;
+                let name = if k == 1 { "balance" } else { "variational" };
+                keep(name, g);
+                writeln!(
+                    csv,
+                    "{dlk},{name},{},{},{},{},{},{},{g}",
+                    p.extension_nm,
+                    p.torque_pn_nm,
+                    p.radius_nm,
+                    p.pitch_angle_rad.to_degrees(),
+                    p.turns,
+                    p.plectoneme_length_nm
+                )?;
+                ext[k].push((dlk, p.extension_nm));
+                torque[k].push((dlk, p.torque_pn_nm));
+                if i % 8 == 0 {
+                    println!(
+                        "{dlk:>6.2} {name:>12} {:>10.2} {:>10.3} {:>8.3} {:>7.2} {:>7.3} {:>9.1} {g:>11.2}",
+                        p.extension_nm,
+                        p.torque_pn_nm,
+                        p.radius_nm,
+                        p.pitch_angle_rad.to_degrees(),
+                        p.turns,
+                        p.plectoneme_length_nm
+                    );
+                }
+            }
+        }
+        if let Some((name, g)) = best {
+            lowest.push((dlk, name, g));
         }
     }
+    let cross = lowest.windows(2).find(|w| w[0].1 == "straight" && w[1].1 != "straight");
+    if let Some(w) = cross {
+        println!(
+            "\nlowest free energy: straight rod up to {} turns, then the {} (the zero-temperature buckling transition lies between {} and {} turns)",
+            w[0].0, w[1].1, w[0].0, w[1].0
+        );
+    }
+    let above = lowest.iter().filter(|l| l.1 == "balance" || l.1 == "variational").count();
+    println!("turns at which a glued plectoneme has the lowest free energy: {above} of {}", lowest.len());
     let out = Path::new("out");
     std::fs::create_dir_all(out)?;
-    let csv_path = out.join("end_loop.csv");
-    std::fs::write(&csv_path, csv)?;
-    let chart = Chart {
-        title: format!("End loop, F = {f} pN, M3 = {m3:.2} pN·nm (λ = {lambda:.2} nm)"),
-        x_label: "Z (nm, along the force)".into(),
-        y_label: "transverse position (nm)".into(),
-        equal_aspect: true,
-        series: vec![
-            Series { name: "X(Z)".into(), points: xz, dashed: false },
-            Series { name: "Y(Z)".into(), points: yz, dashed: false },
-        ],
+    let names =
+        ["end loop (G minimum)", "glued, balance (eq 17)", "glued, variational (eq 25)", "straight rod"];
+    let chart = |title: &str, y: &str, data: &[Vec<(f64, f64)>; 4]| Chart {
+        title: title.into(),
+        x_label: "added turns ΔLk".into(),
+        y_label: y.into(),
+        series: data
+            .iter()
+            .zip(names)
+            .map(|(p, n)| Series { name: n.into(), points: p.clone(), dashed: false })
+            .collect(),
         ..Chart::default()
     };
-    let svg_path = out.join("end_loop.svg");
-    std::fs::write(&svg_path, chart.to_svg(800.0, 420.0))?;
-    println!("\nwrote table {} ({} rows) and plot {}", csv_path.display(), n + 1, svg_path.display());
+    std::fs::write(out.join("default.csv"), csv)?;
+    std::fs::write(
+        out.join("default_extension.svg"),
+        chart("Extension vs turns (1430 nm, 3 pN, T = 0)", "extension (nm)", &ext).to_svg(760.0, 460.0),
+    )?;
+    std::fs::write(
+        out.join("default_torque.svg"),
+        chart("Torque vs turns (1430 nm, 3 pN, T = 0)", "torque M3 (pN·nm)", &torque).to_svg(760.0, 460.0),
+    )?;
+    println!(
+        "\n{} turn values: {} straight, {} loop, {} balance, {} variational states; {} failed{}",
+        n,
+        ext[3].len(),
+        ext[0].len(),
+        ext[1].len(),
+        ext[2].len(),
+        failed.len(),
+        if failed.is_empty() { String::new() } else { format!(": {}", failed.join("; ")) }
+    );
+    println!(
+        "(each state exists only in its range: straight rod below the buckling torque, end loop for 1 < ΔLk < L/(πλKt/Kb), \
+         glued plectonemes from their first turn to the length limit; docs/model.md §3)"
+    );
+    println!(
+        "wrote table out/default.csv and plots out/default_extension.svg, out/default_torque.svg ({:.2} s)",
+        t0.elapsed().as_secs_f64()
+    );
     Ok(())
 }
 

@@ -238,3 +238,45 @@ fn free_energy_minimum_of_the_glued_family_is_the_plain_end_loop() {
     let sum: f64 = eq.terms.iter().map(|t| t.1).sum();
     assert!((sum / eq.free_energy_pn_nm - 1.0).abs() < 1e-12);
 }
+
+#[test]
+fn loop_state_is_the_free_energy_minimum() {
+    // Two routes to the same state: the 2-unknown Newton solve of the plectoneme-free loop and the SQP
+    // minimum of G over the glued family (which drives m → 0). Tolerance 1e-9 relative (both converge to
+    // ≤ 1e-11 in residual; G is stationary there, so its error is second order).
+    use plectoneme::energy::Terms;
+    use plectoneme::plectoneme::loop_state;
+    use plectoneme::solve::SqpOptions;
+    for (f, l, dlk) in [(1.0, 1000.0, 4.5), (3.0, 1250.0, 8.6), (0.5, 1500.0, 4.7)] {
+        let scene = GluedScene::new(dna(l), f, dlk).unwrap();
+        let ls = loop_state(&scene).unwrap();
+        let eq = plectoneme::minimize_free_energy(&scene, Terms::default(), SqpOptions::default()).unwrap();
+        assert!(
+            (ls.free_energy_pn_nm / eq.free_energy_pn_nm - 1.0).abs() < 1e-9,
+            "{} vs {}",
+            ls.free_energy_pn_nm,
+            eq.free_energy_pn_nm
+        );
+        assert!((ls.b / eq.state.b - 1.0).abs() < 1e-8, "b {} vs {}", ls.b, eq.state.b);
+        assert!((ls.extension_nm / eq.state.extension_nm - 1.0).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn straight_and_loop_states_exist_in_their_ranges() {
+    use plectoneme::plectoneme::{loop_state, straight_state};
+    // L = 1430 nm, 3 pN, Kb 175, Kt 411: the straight rod buckles (b = 2) at ΔLk = L̃/(π kt) = 25.37
+    let d = Dna { length_nm: 1430.0, bend_modulus_pn_nm2: 175.0, twist_modulus_pn_nm2: 411.0 };
+    let lt = 1430.0 / (175.0f64 / 3.0).sqrt();
+    let limit = lt / (std::f64::consts::PI * 411.0 / 175.0);
+    let (m3, g) = straight_state(&GluedScene::new(d, 3.0, 10.0).unwrap()).unwrap();
+    // closed forms: M3 = 2π Kt ΔLk / L, G = M3² L/(2Kt) − F L (tolerance: a few roundings)
+    let m3_exact = 2.0 * std::f64::consts::PI * 411.0 * 10.0 / 1430.0;
+    assert!((m3 / m3_exact - 1.0).abs() < 1e-14);
+    assert!((g / (m3_exact * m3_exact * 1430.0 / (2.0 * 411.0) - 3.0 * 1430.0) - 1.0).abs() < 1e-13);
+    assert!(straight_state(&GluedScene::new(d, 3.0, limit * 1.001).unwrap()).is_err());
+    assert!(loop_state(&GluedScene::new(d, 3.0, 0.9).unwrap()).unwrap_err().to_string().contains("delta_lk"));
+    assert!(loop_state(&GluedScene::new(d, 3.0, limit * 1.001).unwrap()).is_err());
+    let s = loop_state(&GluedScene::new(d, 3.0, 10.0).unwrap()).unwrap();
+    assert!(s.residual < 1e-12 && s.b > 0.0 && s.b < 2.0);
+}

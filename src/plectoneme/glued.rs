@@ -457,3 +457,88 @@ pub fn minimize_free_energy(
         termination: rep.termination,
     })
 }
+
+/// The plectoneme-free state of the whole molecule: one end loop of length L with both ends along F, carrying
+/// the added link as twist plus the loop's writhe (b·L̃/(2π·kt) + W_loop = ΔLk, βL̃/2 = K(m)).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct LoopState {
+    /// b = M3·λ/Kb.
+    pub b: f64,
+    /// Torque M3 in pN·nm.
+    pub torque_pn_nm: f64,
+    /// ln(z3 − 1).
+    pub ln_z3_minus_1: f64,
+    /// The loop's writhe.
+    pub writhe: f64,
+    /// Extension L − δ in nm.
+    pub extension_nm: f64,
+    /// G = loop bending + twist − F·extension, in pN·nm.
+    pub free_energy_pn_nm: f64,
+    /// Newton iterations and final residual.
+    pub iterations: usize,
+    /// ‖residual‖∞.
+    pub residual: f64,
+}
+
+/// Solve the plectoneme-free end-loop state (the free-energy minimum of the glued family, see
+/// [`minimize_free_energy`]) by Newton on (b, ℓ/100) with an exact Jacobian, from the straight-rod torque.
+///
+/// The state exists for 1 < ΔLk < L̃/(π·kt): the link rises from 1 (b → 0, a planar loop of writhe 1) to
+/// 2L̃/(2π·kt) (b → 2, where the loop shrinks away); outside that range a typed error says so.
+pub fn loop_state(scene: &GluedScene) -> Result<LoopState, SolveError> {
+    let (lt, kt) = (scene.l_tilde(), scene.kt());
+    let max = lt / (PI * kt);
+    if scene.delta_lk <= 1.0 || scene.delta_lk >= max {
+        return Err(SolveError::Domain(DomainError::new(
+            "glued::loop_state",
+            "delta_lk",
+            scene.delta_lk,
+            "(1, L/(π·λ·Kt/Kb)): between the planar loop's writhe and the link at the buckling torque",
+        )));
+    }
+    let f = |y: SVector<DualSVec64<2>, 2>| -> Result<SVector<DualSVec64<2>, 2>, SolveError> {
+        let one = DualSVec64::<2>::from_re(1.0);
+        let lp = EndLoop::new(one, one, y[0], (y[1] * ELL_SCALE).exp())?;
+        let half = lp.half_length_nm().ok_or_else(|| SolveError::Internal("z3 − 1 underflowed".into()))?;
+        let link = y[0] * (lt / (2.0 * PI * kt)) + lp.writhe() - scene.delta_lk;
+        Ok(SVector::from([link, half * (2.0 / lt) - 1.0]))
+    };
+    // start: twist carries ΔLk less a half-turn of loop writhe; ℓ from K ≈ ln(4/√m1) = βL̃/2
+    let b0 = ((scene.delta_lk - 0.5) * 2.0 * PI * kt / lt).clamp(0.05, 1.9);
+    let c0 = (1.0 - b0 * b0 / 4.0).sqrt();
+    let ell0 = (16.0 * 2.0 * c0 * c0).ln() - c0 * lt;
+    let rep = newton(f, SVector::from([b0, ell0 / ELL_SCALE]), 1e-13, 80)?;
+    let (b, ell) = (rep.x[0], rep.x[1] * ELL_SCALE);
+    let lp = EndLoop::new(1.0, 1.0, b, ell.exp())?;
+    let lam = scene.lambda_nm();
+    let deficit = lp.extension_deficit_nm();
+    let g = lp.bending_energy_pn_nm() + b * b * lt / (2.0 * kt) - (lt - deficit);
+    Ok(LoopState {
+        b,
+        torque_pn_nm: b * scene.dna.bend_modulus_pn_nm2 / lam,
+        ln_z3_minus_1: ell,
+        writhe: lp.writhe(),
+        extension_nm: (lt - deficit) * lam,
+        free_energy_pn_nm: g * lam * scene.force_pn,
+        iterations: rep.iterations,
+        residual: rep.residual,
+    })
+}
+
+/// The straight twisted rod (no loop): torque M3 = 2π·Kt·ΔLk/L, extension L, G = M3²L/(2Kt) − F·L. It is a
+/// zero-temperature equilibrium while M3 < 2√(Kb·F) (b < 2, the classical buckling torque); beyond, a typed
+/// error.
+pub fn straight_state(scene: &GluedScene) -> Result<(f64, f64), SolveError> {
+    let (lt, kt) = (scene.l_tilde(), scene.kt());
+    let b = 2.0 * PI * kt * scene.delta_lk / lt;
+    if b >= 2.0 {
+        return Err(SolveError::Domain(DomainError::new(
+            "glued::straight_state",
+            "delta_lk",
+            scene.delta_lk,
+            "below L/(π·λ·Kt/Kb): the straight rod buckles at M3 = 2√(Kb·F)",
+        )));
+    }
+    let lam = scene.lambda_nm();
+    Ok((b * scene.dna.bend_modulus_pn_nm2 / lam, (b * b * lt / (2.0 * kt) - lt) * lam * scene.force_pn))
+}

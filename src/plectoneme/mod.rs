@@ -5,4 +5,7 @@
 //!   pitch-angle equation (eq 25).
 pub mod glued;
 
-pub use glued::{minimize_free_energy, Cut, Equilibrium, GluedMethod, GluedPlectoneme, GluedScene};
+pub use glued::{
+    loop_state, minimize_free_energy, straight_state, Cut, Equilibrium, GluedMethod, GluedPlectoneme,
+    GluedScene, LoopState,
+};
