@@ -137,8 +137,12 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     println!("turns at which a glued plectoneme has the lowest free energy: {above} of {}", lowest.len());
     let out = Path::new("out");
     std::fs::create_dir_all(out)?;
-    let names =
-        ["end loop (G minimum)", "glued, balance (eq 17)", "glued, variational (eq 25)", "straight rod"];
+    let names = [
+        "end loop (glued-family G min.)",
+        "glued, balance (eq 17)",
+        "glued, variational (eq 25)",
+        "straight rod",
+    ];
     let chart = |title: &str, y: &str, data: &[Vec<(f64, f64)>; 4]| Chart {
         title: title.into(),
         x_label: "added turns ΔLk".into(),

@@ -149,6 +149,15 @@ impl Chart {
             mt + ph / 2.0,
             esc(&self.y_label)
         );
+        // legend box and entries, drawn after all curves so that they stay readable
+        let mut legend = String::new();
+        let _ = writeln!(
+            legend,
+            r##"<rect x="{:.1}" y="{:.1}" width="244" height="{:.1}" fill="white" fill-opacity="0.85" stroke="#999"/>"##,
+            ml + pw - 256.0,
+            mt + 6.0,
+            16.0 * self.series.len() as f64 + 6.0
+        );
         for (i, ser) in self.series.iter().enumerate() {
             let color = COLORS[i % COLORS.len()];
             let mut path = String::new();
@@ -167,7 +176,7 @@ impl Chart {
             );
             let ly = mt + 16.0 + 16.0 * i as f64;
             let _ = writeln!(
-                s,
+                legend,
                 r#"<line x1="{:.1}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{color}" stroke-width="2"{dash}/><text x="{:.1}" y="{:.1}">{}</text>"#,
                 ml + pw - 250.0,
                 ml + pw - 228.0,
@@ -176,6 +185,7 @@ impl Chart {
                 esc(&ser.name)
             );
         }
+        s.push_str(&legend);
         s.push_str("</svg>\n");
         s
     }
