@@ -12,6 +12,7 @@
 //! * [`energy`]: the free energy G, one type per term, written once over dual numbers.
 //! * [`plectoneme`]: plectoneme constructions (the paper's glued plectoneme; balance and variational methods).
 //! * [`solve`]: the constrained minimizer (argmin solver, exact derivatives from num-dual).
+//! * [`thermal`]: finite-temperature pieces (so far the Moroz–Nelson tails).
 //! * [`plot`]: small SVG line charts for the command line and the examples.
 #![warn(missing_docs)]
 
@@ -23,6 +24,7 @@ pub mod plot;
 pub mod rod;
 pub mod solve;
 pub mod special;
+pub mod thermal;
 
 pub use error::{DomainError, ParameterError, SolveError};
 pub use plectoneme::glued::minimize_free_energy;

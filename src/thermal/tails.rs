@@ -1,0 +1,69 @@
+//! Fluctuating, twisted, stretched straight DNA (Moroz & Nelson, PNAS 94, 14418 (1997); Macromolecules 31,
+//! 6333 (1998)) from one free energy, as `../shared/MODEL_NOTES.md` prescribes (the paper's eqs 26–28 and 33
+//! are mutually inconsistent approximations, and eq 33 is dimensionally wrong).
+//!
+//! At fixed force F and torque τ, per unit length (pN):
+//!
+//!   g(F, τ) = −F − τ²/(2Kt) + (kT²/Kb)·(K_s − 1/4),  K² = (Kb·F − τ²/4)/kT²,  K_s = √(K² − 1/32).
+//!
+//! Everything else is a derivative of g (exact, through dual numbers):
+//! extension per length ζ = −∂g/∂F = 1 − 1/(2K_s); link per length Lk/L = −∂g/∂τ/(2π) =
+//! τ/(2π)·(1/Kt + 1/(4Kb·K_s)). As kT → 0: ζ → 1 and τ → 2πKt·ΔLk/L; at large K the expansion
+//! ζ = 1 − 1/(2K) − 1/(128K³) + … is Moroz–Nelson's.
+use crate::error::DomainError;
+use num_dual::{first_derivative, DualNum};
+
+/// Moroz–Nelson tails of a molecule with bending modulus Kb, twist modulus Kt (pN·nm²) at thermal energy
+/// kT (pN·nm).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MorozNelson {
+    /// Bending modulus Kb in pN·nm².
+    pub kb_pn_nm2: f64,
+    /// Twist modulus Kt in pN·nm².
+    pub kt_pn_nm2: f64,
+    /// Thermal energy kT in pN·nm.
+    pub kt_thermal_pn_nm: f64,
+}
+
+impl MorozNelson {
+    /// K_s² = (Kb·F − τ²/4)/kT² − 1/32 (must be positive: below the fluctuating rod's buckling torque).
+    fn ks2<D: DualNum<f64> + Copy>(&self, force_pn: D, torque_pn_nm: D) -> D {
+        let kt2 = self.kt_thermal_pn_nm * self.kt_thermal_pn_nm;
+        (force_pn * self.kb_pn_nm2 - torque_pn_nm * torque_pn_nm * 0.25) / kt2 - 1.0 / 32.0
+    }
+
+    /// The free energy per unit length g(F, τ) in pN (pN·nm per nm), generic over the dual type.
+    pub fn free_energy_per_length<D: DualNum<f64> + Copy>(
+        &self,
+        force_pn: D,
+        torque_pn_nm: D,
+    ) -> Result<D, DomainError> {
+        let ks2 = self.ks2(force_pn, torque_pn_nm);
+        if !(force_pn.re() > 0.0 && force_pn.re().is_finite()) {
+            return Err(DomainError::new("MorozNelson", "force_pn", force_pn.re(), "(0, ∞) pN"));
+        }
+        if ks2.re().is_nan() || ks2.re() <= 0.0 || !torque_pn_nm.re().is_finite() {
+            return Err(DomainError::new(
+                "MorozNelson",
+                "torque_pn_nm",
+                torque_pn_nm.re(),
+                "|τ| < 2·√(Kb·F − kT²/32) (the fluctuating rod's buckling torque)",
+            ));
+        }
+        let kt2 = self.kt_thermal_pn_nm * self.kt_thermal_pn_nm;
+        Ok(-force_pn - torque_pn_nm * torque_pn_nm / (2.0 * self.kt_pn_nm2)
+            + (ks2.sqrt() - 0.25) * (kt2 / self.kb_pn_nm2))
+    }
+
+    /// Extension per unit length ζ = −∂g/∂F (dimensionless), exact through a dual number.
+    pub fn extension_per_length(&self, force_pn: f64, torque_pn_nm: f64) -> Result<f64, DomainError> {
+        let (_, d) = first_derivative(|f| self.free_energy_per_length(f, torque_pn_nm.into()), force_pn)?;
+        Ok(-d)
+    }
+
+    /// Link per unit length (turns/nm) = −∂g/∂τ/(2π), exact through a dual number.
+    pub fn link_per_length(&self, force_pn: f64, torque_pn_nm: f64) -> Result<f64, DomainError> {
+        let (_, d) = first_derivative(|t| self.free_energy_per_length(force_pn.into(), t), torque_pn_nm)?;
+        Ok(-d / (2.0 * std::f64::consts::PI))
+    }
+}

@@ -1,0 +1,61 @@
+//! The Moroz–Nelson tails from one free energy: closed forms of its derivatives, limits, and the
+//! high-force expansion.
+use plectoneme::thermal::MorozNelson;
+use std::f64::consts::PI;
+
+const KB: f64 = 205.0;
+const KT: f64 = 431.0;
+
+fn mn(kt_thermal: f64) -> MorozNelson {
+    MorozNelson { kb_pn_nm2: KB, kt_pn_nm2: KT, kt_thermal_pn_nm: kt_thermal }
+}
+
+#[test]
+fn derivatives_of_g_have_the_documented_closed_forms() {
+    // ζ = 1 − 1/(2K_s), Lk/L = τ/(2π)(1/Kt + 1/(4 Kb K_s)); both from one g by exact dual derivatives.
+    // Tolerance 1e-14 relative (a few roundings).
+    let m = mn(4.1164);
+    for (f, tau) in [(0.5, 2.0), (1.0, 8.0), (3.0, 20.0), (10.0, -15.0)] {
+        let ks = ((KB * f - tau * tau / 4.0) / (4.1164f64 * 4.1164) - 1.0 / 32.0).sqrt();
+        let z = m.extension_per_length(f, tau).unwrap();
+        assert!((z / (1.0 - 1.0 / (2.0 * ks)) - 1.0).abs() < 1e-14, "ζ at F = {f}");
+        let lk = m.link_per_length(f, tau).unwrap();
+        let want = tau / (2.0 * PI) * (1.0 / KT + 1.0 / (4.0 * KB * ks));
+        assert!((lk / want - 1.0).abs() < 1e-14, "Lk at F = {f}");
+    }
+}
+
+#[test]
+fn zero_temperature_limit() {
+    // kT → 0: extension → 1 and torque → 2π Kt ΔLk/L (the rigid twisted rod); the approach is O(kT)
+    // (ζ = 1 − kT/(2√(KbF)) + …), so at kT = 1e-8 the deviations are ~1e-9.
+    let m = mn(1e-8);
+    let (f, tau) = (2.0, 10.0);
+    assert!((m.extension_per_length(f, tau).unwrap() - 1.0).abs() < 1e-8);
+    let lk = m.link_per_length(f, tau).unwrap();
+    assert!((tau / (2.0 * PI * KT * lk) - 1.0).abs() < 1e-8);
+}
+
+#[test]
+fn high_force_expansion_of_moroz_nelson() {
+    // ζ = 1 − 1/(2K) − 1/(128 K³) + O(K⁻⁵), K = √((KbF − τ²/4))/kT: at F = 20 pN, K ≈ 15.6, the O(K⁻⁵)
+    // remainder (3/(2·4096)·K⁻⁵ ≈ 8e-10) bounds the difference.
+    let kt = 4.1164;
+    let m = mn(kt);
+    for tau in [0.0, 10.0, 30.0] {
+        let f = 20.0;
+        let k = (KB * f - tau * tau / 4.0_f64).sqrt() / kt;
+        let z = m.extension_per_length(f, tau).unwrap();
+        let series = 1.0 - 1.0 / (2.0 * k) - 1.0 / (128.0 * k * k * k);
+        assert!((z - series).abs() < 2.0 * 3.0 / (2.0 * 4096.0) * k.powi(-5), "τ = {tau}: {z} vs {series}");
+    }
+}
+
+#[test]
+fn torque_beyond_the_fluctuating_buckling_limit_is_a_typed_error() {
+    let m = mn(4.1164);
+    let e = m.free_energy_per_length(1.0, 2.0 * (KB * 1.0f64).sqrt()).unwrap_err();
+    assert_eq!(e.argument, "torque_pn_nm");
+    assert_eq!(m.free_energy_per_length(f64::NAN, 1.0).unwrap_err().argument, "force_pn");
+    assert!(m.extension_per_length(-1.0, 0.0).is_err());
+}
