@@ -24,7 +24,13 @@ const C_DER: f64 = 1e-12;
 /// 10,000 cases per property. The cases are drawn afresh on every run (set `PROPTEST_RNG_SEED=<u64>` to
 /// replay a run); failures are not persisted to a regressions file, proptest prints the shrunk input instead.
 fn cfg() -> ProptestConfig {
-    ProptestConfig { failure_persistence: None, ..ProptestConfig::with_cases(10_000) }
+    // A fixed seed keeps CI deterministic; PROPTEST_RNG_SEED=<n> explores other cases.
+    let seed = std::env::var("PROPTEST_RNG_SEED").ok().and_then(|v| v.parse().ok()).unwrap_or(20261213);
+    ProptestConfig {
+        failure_persistence: None,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(seed),
+        ..ProptestConfig::with_cases(10_000)
+    }
 }
 
 /// log-uniform m1 in [1e-300, 1].

@@ -55,7 +55,24 @@ impl GluedScene {
         if !(delta_lk.is_finite() && delta_lk > 0.0) {
             return Err(ParameterError { field: "delta_lk", value: delta_lk, range: "finite and > 0 turns" });
         }
-        Ok(Self { dna, force_pn, delta_lk })
+        let scene = Self { dna, force_pn, delta_lk };
+        // the dimensionless numbers must be representable (e.g. Kt/Kb underflows for a subnormal Kt)
+        if !(scene.kt().is_normal() && scene.kt() < 1e100) {
+            let kt = dna.twist_modulus_pn_nm2;
+            return Err(ParameterError {
+                field: "twist_modulus_pn_nm2",
+                value: kt,
+                range: "Kt/Kb in [1e-300, 1e100]",
+            });
+        }
+        if !(scene.l_tilde().is_normal() && scene.l_tilde() < 1e12) {
+            return Err(ParameterError {
+                field: "length_nm",
+                value: dna.length_nm,
+                range: "L/λ in [1e-300, 1e12] with λ = √(Kb/F)",
+            });
+        }
+        Ok(scene)
     }
 
     /// λ = √(Kb/F) in nm.
@@ -283,6 +300,8 @@ fn report(
     let (b, ell, s1, m, l1) = (y[0], y[1] * ELL_SCALE, y[2], y[3], y[4] * lt);
     let c = Cut::new(b, ell, s1)?;
     let lam = scene.lambda_nm();
+    finite_or_overflow("glued::solve", (c.r * lam, (l1 - c.end_loop.extension_deficit_nm()) * lam))?;
+    finite_or_overflow("glued::solve", (b * scene.dna.bend_modulus_pn_nm2 / lam, m))?;
     Ok(GluedPlectoneme {
         method,
         b,
@@ -513,6 +532,7 @@ pub fn loop_state(scene: &GluedScene) -> Result<LoopState, SolveError> {
     let lam = scene.lambda_nm();
     let deficit = lp.extension_deficit_nm();
     let g = lp.bending_energy_pn_nm() + b * b * lt / (2.0 * kt) - (lt - deficit);
+    finite_or_overflow("glued::loop_state", ((lt - deficit) * lam, g * lam * scene.force_pn))?;
     Ok(LoopState {
         b,
         torque_pn_nm: b * scene.dna.bend_modulus_pn_nm2 / lam,
@@ -540,5 +560,22 @@ pub fn straight_state(scene: &GluedScene) -> Result<(f64, f64), SolveError> {
         )));
     }
     let lam = scene.lambda_nm();
-    Ok((b * scene.dna.bend_modulus_pn_nm2 / lam, (b * b * lt / (2.0 * kt) - lt) * lam * scene.force_pn))
+    finite_or_overflow(
+        "glued::straight_state",
+        (b * scene.dna.bend_modulus_pn_nm2 / lam, (b * b * lt / (2.0 * kt) - lt) * lam * scene.force_pn),
+    )
+}
+
+/// Results that overflow f64 (absurd but representable inputs) become a typed error, never ±∞ or NaN.
+fn finite_or_overflow(f: &'static str, v: (f64, f64)) -> Result<(f64, f64), SolveError> {
+    if v.0.is_finite() && v.1.is_finite() {
+        Ok(v)
+    } else {
+        Err(SolveError::Domain(DomainError::new(
+            f,
+            "scene",
+            f64::INFINITY,
+            "inputs whose results are representable in f64",
+        )))
+    }
 }

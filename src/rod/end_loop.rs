@@ -36,6 +36,14 @@ use std::f64::consts::PI;
 /// Below this, the relative finite-length correction is far below round-off (2^-53 ≈ 1.1e-16).
 const SWITCH: f64 = 1e-18;
 
+/// Smallest |b| = |M3|·λ/Kb accepted: as b → 0 the loop becomes planar, 1 + z1 = b²/(1 + z3) → 0 and the
+/// azimuth φ′ = b/(1 + z) of the tangent is singular at the apex (the Euler-angle description degenerates).
+const MIN_B: f64 = 1e-6;
+
+/// Largest z3 − 1 accepted (a loop of length ≈ πλ/√(2·1e6) ≈ 2e-3 λ); beyond it the characteristic of the
+/// azimuth integral leaves the domain of Carlson's R_J.
+const MAX_Z3_MINUS_1: f64 = 1e6;
+
 /// Which closed form the loop-level quantities (length, writhe, deficit, energy) use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LoopForm {
@@ -65,8 +73,10 @@ pub struct EndLoop<D> {
     form: LoopForm,
 }
 
+/// Accepts x ∈ [1e-100, 1e100]: far beyond any physical force or modulus, and inside the range where λ = √(Kb/F)
+/// and its derivatives stay representable.
 fn finite_pos(f: &'static str, name: &'static str, x: f64, range: &'static str) -> Result<(), DomainError> {
-    if x.is_finite() && x > 0.0 {
+    if (1e-100..=1e100).contains(&x) {
         Ok(())
     } else {
         Err(DomainError::new(f, name, x, range))
@@ -91,7 +101,7 @@ struct Point<D> {
 /// homoclinic form Π = [v + √ν·atan(√ν·tanh v)]/(1 + ν) with ν = −n (since (1 + z1)/2 = 1/(1 + ν)).
 fn point_formulas<D: DualNum<f64> + Copy>(v: D, m: D, m1: D, n: D, homoclinic: bool) -> Point<D> {
     if homoclinic {
-        let (t, sech) = (v.tanh(), v.cosh().recip());
+        let (t, sech) = crate::special::tanh_sech(v);
         let nu = -n;
         let sq = nu.sqrt();
         let pi = (v + sq * (sq * t).atan()) / (nu + 1.0);
@@ -111,10 +121,10 @@ impl<D: DualNum<f64> + Copy> EndLoop<D> {
     /// (−1, 1): 0 < |b| < √(2(1 + z3)) (|b| → 0 is the planar elastica, |b| → √(2(1+z3)) the straight rod).
     pub fn new(force_pn: D, kb_pn_nm2: D, m3_pn_nm: D, z3_minus_1: D) -> Result<Self, DomainError> {
         const F: &str = "EndLoop::new";
-        finite_pos(F, "force_pn", force_pn.re(), "(0, ∞) pN")?;
-        finite_pos(F, "kb_pn_nm2", kb_pn_nm2.re(), "(0, ∞) pN·nm²")?;
-        if !(z3_minus_1.re().is_finite() && z3_minus_1.re() >= 0.0) {
-            return Err(DomainError::new(F, "z3_minus_1", z3_minus_1.re(), "[0, ∞)"));
+        finite_pos(F, "force_pn", force_pn.re(), "[1e-100, 1e100] pN")?;
+        finite_pos(F, "kb_pn_nm2", kb_pn_nm2.re(), "[1e-100, 1e100] pN·nm²")?;
+        if !(z3_minus_1.re() >= 0.0 && z3_minus_1.re() <= MAX_Z3_MINUS_1) {
+            return Err(DomainError::new(F, "z3_minus_1", z3_minus_1.re(), "[0, 1e6]"));
         }
         if !m3_pn_nm.re().is_finite() {
             return Err(DomainError::new(F, "m3_pn_nm", m3_pn_nm.re(), "finite"));
@@ -124,12 +134,13 @@ impl<D: DualNum<f64> + Copy> EndLoop<D> {
         let two_z3 = z3_minus_1 + 2.0; // 1 + z3
         let one_plus_z1 = b * b / two_z3;
         let one_minus_z1 = (two_z3 * 2.0 - b * b) / two_z3;
-        if !(one_plus_z1.re() > 0.0 && one_minus_z1.re() > 0.0) {
+        if !(b.re().abs() >= MIN_B && one_plus_z1.re() > 0.0 && one_minus_z1.re() > 0.0) {
             return Err(DomainError::new(
                 F,
                 "m3_pn_nm",
                 m3_pn_nm.re(),
-                "0 < |M3|·λ/Kb < √(2(1 + z3)) (a loop exists only below the straight-rod torque)",
+                "1e-6 ≤ |M3|·λ/Kb < √(2(1 + z3)) (a loop exists only below the straight-rod torque; the planar \
+                 limit M3 → 0, where the apex tangent reverses, is excluded)",
             ));
         }
         Ok(Self::build(force_pn, lambda, b, one_minus_z1, one_plus_z1, z3_minus_1))
@@ -148,13 +159,18 @@ impl<D: DualNum<f64> + Copy> EndLoop<D> {
         z3_minus_1: D,
     ) -> Result<Self, DomainError> {
         const F: &str = "EndLoop::from_shape";
-        finite_pos(F, "force_pn", force_pn.re(), "(0, ∞) pN")?;
-        finite_pos(F, "kb_pn_nm2", kb_pn_nm2.re(), "(0, ∞) pN·nm²")?;
-        if !(one_minus_z1.re() > 0.0 && one_minus_z1.re() < 2.0) {
-            return Err(DomainError::new(F, "one_minus_z1", one_minus_z1.re(), "(0, 2)"));
+        finite_pos(F, "force_pn", force_pn.re(), "[1e-100, 1e100] pN")?;
+        finite_pos(F, "kb_pn_nm2", kb_pn_nm2.re(), "[1e-100, 1e100] pN·nm²")?;
+        if !(one_minus_z1.re() > 0.0 && one_minus_z1.re() < 2.0 - 1e-12) {
+            return Err(DomainError::new(
+                F,
+                "one_minus_z1",
+                one_minus_z1.re(),
+                "(0, 2 − 1e-12) (planar limit excluded)",
+            ));
         }
-        if !(z3_minus_1.re().is_finite() && z3_minus_1.re() >= 0.0) {
-            return Err(DomainError::new(F, "z3_minus_1", z3_minus_1.re(), "[0, ∞)"));
+        if !(z3_minus_1.re() >= 0.0 && z3_minus_1.re() <= MAX_Z3_MINUS_1) {
+            return Err(DomainError::new(F, "z3_minus_1", z3_minus_1.re(), "[0, 1e6]"));
         }
         let lambda = (kb_pn_nm2 / force_pn).sqrt();
         let one_plus_z1 = -one_minus_z1 + 2.0;
@@ -163,6 +179,9 @@ impl<D: DualNum<f64> + Copy> EndLoop<D> {
     }
 
     fn build(force: D, lambda: D, b: D, one_minus_z1: D, one_plus_z1: D, z3m1: D) -> Self {
+        // z3 − 1 below 1e-300 (subnormal m1) is the homoclinic loop: the finite-length correction is below every
+        // representable scale, and subnormal parameters would underflow inside the Landen moduli.
+        let z3m1 = if z3m1.re() < 1e-300 { D::zero() } else { z3m1 };
         let z3_minus_z1 = one_minus_z1 + z3m1;
         let beta = (z3_minus_z1 * 0.5).sqrt();
         let m = one_minus_z1 / z3_minus_z1;
@@ -238,6 +257,11 @@ impl<D: DualNum<f64> + Copy> EndLoop<D> {
     fn check_s(&self, s: D) -> Result<(), DomainError> {
         if !s.re().is_finite() {
             return Err(DomainError::new("EndLoop", "s_nm", s.re(), "finite, |s| ≤ L1/2"));
+        }
+        // the azimuth grows like b·βs/(2λ): beyond |βs/λ| = 1e12 its f64 rounding (~1e-4 rad) makes the
+        // transverse position meaningless
+        if (self.beta * s / self.lambda).re().abs() > 1e12 {
+            return Err(DomainError::new("EndLoop", "s_nm", s.re(), "|s| ≤ 1e12·λ/β (and |s| ≤ L1/2)"));
         }
         if self.m1.re() > 0.0 {
             let half = (self.lambda * self.k / self.beta).re();

@@ -244,12 +244,11 @@ fn reduce<D: DualNum<f64> + Copy>(u: D, m1: D) -> (f64, D, D) {
 /// u sech u), dn = sech u + (m1/4) tanh u (sinh u + u sech u). For |u| > 350 the m1-terms (whose derivatives
 /// exceed 1e150) are dropped.
 fn hyperbolic<D: DualNum<f64> + Copy>(u: D, m1: D) -> Jacobi<D> {
-    let t = u.tanh();
+    let (t, sech) = super::tanh_sech(u);
     if u.re().abs() > 350.0 {
         let z = D::zero();
         return Jacobi { sn: t, cn: z, dn: z };
     }
-    let sech = u.cosh().recip();
     let (sh, us) = (u.sinh(), u * sech);
     let q = m1 * 0.25;
     Jacobi { sn: t + q * (t - us * sech), cn: sech - q * t * (sh - us), dn: sech + q * t * (sh + us) }

@@ -21,3 +21,13 @@ pub use bessel::BesselK;
 pub use carlson::Carlson;
 pub use elliptic::Elliptic;
 pub use jacobi::{Jacobi, JacobiElliptic};
+
+/// (tanh v, sech v) from e = e^{−|v|}: tanh v = sgn(v)(1 − e²)/(1 + e²), sech v = 2e/(1 + e²). Unlike
+/// num-dual's tanh/cosh (sinh/cosh, which give ∞/∞ = NaN for |v| ≳ 710) this is finite for every v, with exact
+/// dual parts.
+pub(crate) fn tanh_sech<D: num_dual::DualNum<f64> + Copy>(v: D) -> (D, D) {
+    let e = (-v.abs()).exp();
+    let den = (e * e + 1.0).recip();
+    let t = (-e * e + 1.0) * den;
+    (if v.re() < 0.0 { -t } else { t }, e * 2.0 * den)
+}

@@ -38,9 +38,23 @@ impl MorozNelson {
         force_pn: D,
         torque_pn_nm: D,
     ) -> Result<D, DomainError> {
+        for (name, v) in [
+            ("kb_pn_nm2", self.kb_pn_nm2),
+            ("kt_pn_nm2", self.kt_pn_nm2),
+            ("kt_thermal_pn_nm", self.kt_thermal_pn_nm),
+        ] {
+            if !(v > 1e-100 && v < 1e100) {
+                return Err(DomainError::new("MorozNelson", name, v, "[1e-100, 1e100]"));
+            }
+        }
         let ks2 = self.ks2(force_pn, torque_pn_nm);
-        if !(force_pn.re() > 0.0 && force_pn.re().is_finite()) {
-            return Err(DomainError::new("MorozNelson", "force_pn", force_pn.re(), "(0, ∞) pN"));
+        if !(force_pn.re() > 0.0 && force_pn.re().is_finite() && ks2.re().abs() < 1e300) {
+            return Err(DomainError::new(
+                "MorozNelson",
+                "force_pn",
+                force_pn.re(),
+                "(0, ∞) pN with (Kb·F − τ²/4)/kT² representable (< 1e300)",
+            ));
         }
         if ks2.re().is_nan() || ks2.re() <= 0.0 || !torque_pn_nm.re().is_finite() {
             return Err(DomainError::new(

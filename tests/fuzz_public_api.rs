@@ -1,0 +1,79 @@
+//! Arbitrary finite and non-finite inputs to the public API: the only outcomes are a value without NaN or a
+//! typed error (no panic). 2,000 cases per property (each runs solvers; the suite stays fast).
+use num_dual::Dual2_64;
+use plectoneme::params::Dna;
+use plectoneme::plectoneme::glued::{solve, GluedMethod, GluedScene};
+use plectoneme::plectoneme::{loop_state, straight_state};
+use plectoneme::rod::EndLoop;
+use plectoneme::thermal::MorozNelson;
+use proptest::prelude::*;
+
+/// Any f64, weighted towards the awkward ones.
+fn any_f64() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        4 => -1e3f64..1e3,
+        2 => (-300.0f64..300.0).prop_map(|e| 10f64.powf(e)),
+        1 => (-300.0f64..300.0).prop_map(|e| -(10f64.powf(e))),
+        1 => prop::sample::select(vec![0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, f64::MIN_POSITIVE, f64::MAX, 5e-324]),
+    ]
+}
+
+fn cfg() -> ProptestConfig {
+    // A fixed seed keeps CI deterministic; PROPTEST_RNG_SEED=<n> explores other cases.
+    let seed = std::env::var("PROPTEST_RNG_SEED").ok().and_then(|v| v.parse().ok()).unwrap_or(20261213);
+    ProptestConfig {
+        failure_persistence: None,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(seed),
+        ..ProptestConfig::with_cases(2_000)
+    }
+}
+
+proptest! {
+    #![proptest_config(cfg())]
+
+    #[test]
+    fn end_loop_never_panics_or_returns_nan(f in any_f64(), kb in any_f64(), m3 in any_f64(), z in any_f64(), s in any_f64()) {
+        if let Ok(l) = EndLoop::new(f, kb, m3, z) {
+            for v in [l.writhe(), l.extension_deficit_nm(), l.bending_energy_pn_nm(), l.lambda_nm(), l.z1()] {
+                prop_assert!(!v.is_nan(), "NaN loop quantity for F={f} Kb={kb} M3={m3} z3-1={z}");
+            }
+            if let Ok(p) = l.position(s) {
+                prop_assert!(p.iter().all(|v| !v.is_nan()), "NaN position at s={s}");
+            }
+            if let Ok(t) = l.tangent(s) {
+                prop_assert!(t.iter().all(|v| !v.is_nan()));
+            }
+            let ld = EndLoop::new(Dual2_64::from(f), Dual2_64::from(kb), Dual2_64::from(m3), Dual2_64::from(z)).unwrap();
+            if let Ok(p) = ld.position(Dual2_64::from_re(s).derivative()) {
+                prop_assert!(p.iter().all(|v| !v.re.is_nan() && !v.v1.is_nan()), "NaN dual position at s={s}");
+            }
+        }
+    }
+
+    #[test]
+    fn glued_solvers_return_values_or_typed_errors(l in any_f64(), kb in any_f64(), kt in any_f64(), f in any_f64(), dlk in any_f64()) {
+        let dna = Dna { length_nm: l, bend_modulus_pn_nm2: kb, twist_modulus_pn_nm2: kt };
+        if let Ok(scene) = GluedScene::new(dna, f, dlk) {
+            for method in [GluedMethod::Balance, GluedMethod::Variational] {
+                if let Ok(p) = solve(&scene, method) {
+                    prop_assert!(p.radius_nm.is_finite() && p.turns.is_finite() && p.extension_nm.is_finite());
+                }
+            }
+            if let Ok(s) = loop_state(&scene) {
+                prop_assert!(s.free_energy_pn_nm.is_finite() && s.extension_nm.is_finite());
+            }
+            if let Ok((m3, g)) = straight_state(&scene) {
+                prop_assert!(m3.is_finite() && g.is_finite());
+            }
+        }
+    }
+
+    #[test]
+    fn tails_return_values_or_typed_errors(kb in any_f64(), kt in any_f64(), kt_th in any_f64(), f in any_f64(), tau in any_f64()) {
+        let m = MorozNelson { kb_pn_nm2: kb, kt_pn_nm2: kt, kt_thermal_pn_nm: kt_th };
+        if let Ok(z) = m.extension_per_length(f, tau) {
+            // non-physical moduli may give inf, never NaN
+            prop_assert!(!z.is_nan());
+        }
+    }
+}
