@@ -116,9 +116,10 @@ fn point_formulas<D: DualNum<f64> + Copy>(v: D, m: D, m1: D, n: D, homoclinic: b
 }
 
 impl<D: DualNum<f64> + Copy> EndLoop<D> {
-    /// The loop for force F (pN), bending modulus Kb (pN·nm²), twist moment M3 (pN·nm) and z3 − 1 ≥ 0 (the
-    /// complementary form of z3; 0 gives the homoclinic loop). Then z1 = b²/(1 + z3) − 1, which must lie in
-    /// (−1, 1): 0 < |b| < √(2(1 + z3)) (|b| → 0 is the planar elastica, |b| → √(2(1+z3)) the straight rod).
+    /// The loop for force F (pN), bending modulus Kb (pN·nm²), twist moment M3 (pN·nm) and z3 − 1 ∈ [0, 1e6]
+    /// (the complementary form of z3; 0 gives the homoclinic loop, below 1e-300 it is treated as 0). Then
+    /// z1 = b²/(1 + z3) − 1, which must lie in (−1, 1): 1e-6 ≤ |b| < √(2(1 + z3)) (|b| → 0 is the planar
+    /// elastica, excluded; |b| → √(2(1+z3)) the straight rod). F and Kb in [1e-100, 1e100].
     pub fn new(force_pn: D, kb_pn_nm2: D, m3_pn_nm: D, z3_minus_1: D) -> Result<Self, DomainError> {
         const F: &str = "EndLoop::new";
         finite_pos(F, "force_pn", force_pn.re(), "[1e-100, 1e100] pN")?;
