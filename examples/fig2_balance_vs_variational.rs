@@ -8,7 +8,7 @@
 //!
 //! Run: `cargo run --release --example fig2_balance_vs_variational` → table on stdout, `out/fig2.csv`,
 //! `out/fig2_radius.svg`, `out/fig2_length_turns.svg`.
-use plectoneme::energy::{GluedState, Terms};
+use plectoneme::energy::Terms;
 use plectoneme::params::Dna;
 use plectoneme::plectoneme::glued::{solve, universal_helix, Cut, GluedMethod, GluedScene};
 use plectoneme::plot::{Chart, Series};
@@ -27,15 +27,6 @@ fn delta_lk_for_fraction(f: f64, l: f64, method: GluedMethod, frac: f64) -> f64 
     let m = frac * lt / 2.0 / c.helix_length(1.0);
     let dlk = b * lt / (2.0 * PI * KT / KB) + c.end_loop.writhe() + 2.0 * m * c.alpha.sin();
     (dlk * 10.0).round() / 10.0
-}
-
-/// G (pN nm) of a solved glued plectoneme, from the library's terms (docs/model.md §3).
-fn balance_energy(p: &plectoneme::plectoneme::GluedPlectoneme, f: f64, l: f64) -> f64 {
-    let lam = (KB / f).sqrt();
-    let cut = Cut::new(p.b, p.ln_z3_minus_1, p.s1_nm / lam).expect("cut");
-    let st =
-        GluedState { cut, turns: p.turns, loop_length: p.loop_length_nm / lam, length: l / lam, kt: KT / KB };
-    Terms::default().total(&st).expect("energy") * f * lam
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -100,7 +91,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             println!(
                 "{f:>5} {l:>6} {:>12} {dlk:>6.1} {:>9} {:>8} {:>8.1e} {:>9.2} {:>9.4} {:>9.2}   G = {:.4} pN nm (balance plectoneme: {:.4}), eq 25 residual {:.3}",
                 "min G", "—", "—", eq.state.turns, eq.state.plectoneme_length_nm, eq.state.torque_pn_nm, eq.state.extension_nm,
-                eq.free_energy_pn_nm, balance_energy(&pair[0], f, l), eq.pitch_angle_residual
+                eq.free_energy_pn_nm, pair[0].free_energy_pn_nm(&GluedScene::new(dna, f, delta_lk_for_fraction(f, l, GluedMethod::Balance, 0.4))?, Terms::default())?, eq.pitch_angle_residual
             );
             writeln!(
                 csv,

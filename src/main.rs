@@ -86,15 +86,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         for (k, method) in [(1, GluedMethod::Balance), (2, GluedMethod::Variational)] {
             // the glued plectoneme exists only between its first turn and the length limit
             if let Ok(p) = solve(&scene, method) {
-                let lam = derived.lambda_nm;
-                let st = plectoneme::energy::GluedState {
-                    cut: plectoneme::plectoneme::Cut::new(p.b, p.ln_z3_minus_1, p.s1_nm / lam)?,
-                    turns: p.turns,
-                    loop_length: p.loop_length_nm / lam,
-                    length: dna.length_nm / lam,
-                    kt: dna.twist_modulus_pn_nm2 / dna.bend_modulus_pn_nm2,
-                };
-                let g = plectoneme::energy::Terms::default().total(&st)? * lam * f;
+                let g = p.free_energy_pn_nm(&scene, plectoneme::energy::Terms::default())?;
                 let name = if k == 1 { "balance" } else { "variational" };
                 keep(name, g);
                 writeln!(

@@ -322,6 +322,23 @@ fn report(
 }
 
 impl GluedPlectoneme {
+    /// The free energy G (pN·nm) of this configuration: the sum of `terms` (see [`crate::energy`]).
+    pub fn free_energy_pn_nm(
+        &self,
+        scene: &GluedScene,
+        terms: crate::energy::Terms,
+    ) -> Result<f64, SolveError> {
+        let lam = scene.lambda_nm();
+        let st = crate::energy::GluedState {
+            cut: Cut::new(self.b, self.ln_z3_minus_1, self.s1_nm / lam)?,
+            turns: self.turns,
+            loop_length: self.loop_length_nm / lam,
+            length: scene.l_tilde(),
+            kt: scene.kt(),
+        };
+        Ok(terms.total(&st)? * lam * scene.force_pn)
+    }
+
     /// Position and unit tangent of the built centreline at arc length u (nm, |u| ≤ L/2, u = 0 at the
     /// loop's apex), with λ = `lambda_nm`: loop core on [0, s1], helix H(σ) = [r cos(Aσ + B), Qσ + D,
     /// r sin(Aσ + B)] (B, D from the cut) on [s1, s1 + L2], then the loop's tail rotated by Θ = A·L2 about the
