@@ -1,5 +1,6 @@
 //! Arbitrary finite and non-finite inputs to the public API: the only outcomes are a value without NaN or a
 //! typed error (no panic). 2,000 cases per property (each runs solvers; the suite stays fast).
+mod common;
 use num_dual::Dual2_64;
 use plectoneme::params::Dna;
 use plectoneme::plectoneme::glued::{solve, GluedMethod, GluedScene};
@@ -19,13 +20,7 @@ fn any_f64() -> impl Strategy<Value = f64> {
 }
 
 fn cfg() -> ProptestConfig {
-    // A fixed seed keeps CI deterministic; PROPTEST_RNG_SEED=<n> explores other cases.
-    let seed = std::env::var("PROPTEST_RNG_SEED").ok().and_then(|v| v.parse().ok()).unwrap_or(20261213);
-    ProptestConfig {
-        failure_persistence: None,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(seed),
-        ..ProptestConfig::with_cases(2_000)
-    }
+    common::proptest_config(2_000)
 }
 
 proptest! {

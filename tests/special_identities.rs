@@ -10,6 +10,7 @@
 //! The κ_i are evaluated from the computed values themselves (or from a dual number), never fitted to
 //! the observed errors. `C_VAL` = 8 ulps for values; dual-number derivatives are held to the same contract as
 //! in `special_accuracy.rs`, 1e-12 relative (times their own condition number).
+mod common;
 use num_dual::{Dual2_64, Dual64};
 use plectoneme::special::{BesselK, Carlson, Elliptic, JacobiElliptic};
 use proptest::prelude::*;
@@ -24,13 +25,7 @@ const C_DER: f64 = 1e-12;
 /// 10,000 cases per property. The cases are drawn afresh on every run (set `PROPTEST_RNG_SEED=<u64>` to
 /// replay a run); failures are not persisted to a regressions file, proptest prints the shrunk input instead.
 fn cfg() -> ProptestConfig {
-    // A fixed seed keeps CI deterministic; PROPTEST_RNG_SEED=<n> explores other cases.
-    let seed = std::env::var("PROPTEST_RNG_SEED").ok().and_then(|v| v.parse().ok()).unwrap_or(20261213);
-    ProptestConfig {
-        failure_persistence: None,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(seed),
-        ..ProptestConfig::with_cases(10_000)
-    }
+    common::proptest_config(10_000)
 }
 
 /// log-uniform m1 in [1e-300, 1].
