@@ -10,7 +10,9 @@
 //! `out/fig2_radius.svg`, `out/fig2_length_turns.svg`.
 use plectoneme::energy::Terms;
 use plectoneme::params::Dna;
-use plectoneme::plectoneme::glued::{solve, universal_helix, Cut, GluedMethod, GluedScene};
+use plectoneme::plectoneme::glued::{
+    first_tangency_root, solve, universal_helix, Cut, GluedMethod, GluedScene,
+};
 use plectoneme::plot::{Chart, Series};
 use plectoneme::solve::SqpOptions;
 use std::f64::consts::PI;
@@ -120,9 +122,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     // the torque-prescribed reading: b = √2 (M3 = √(2 Kb F)), long rod
     let b = 2f64.sqrt();
-    let t = |s: f64| Cut::new(b, -700.0, s).map(|c| c.tangency()).unwrap_or(f64::NAN);
-    let root = (1..600).map(|i| 0.02 * i as f64).find(|&s| t(s) * t(s + 0.02) < 0.0);
-    match root {
+    match first_tangency_root(b, -700.0).ok() {
         None => println!(
             "torque-prescribed reading M3 = √(2KbF) (b = √2): eq 13 has no root on the loop (the tangency point \
              exists only for b ≲ 1.18), so no glued plectoneme exists at that torque"

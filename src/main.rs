@@ -11,6 +11,10 @@ use std::fmt::Write as _;
 use std::path::Path;
 use std::process::ExitCode;
 
+/// One state at one turn value: (index into STATES, extension nm, torque pN·nm, helix (r nm, α°, m, 2L2 nm) if
+/// any, G pN·nm).
+type Row = (usize, f64, f64, Option<[f64; 4]>, f64);
+
 fn run() -> Result<(), Box<dyn std::error::Error>> {
     let t0 = std::time::Instant::now();
     let dna = Dna::default();
@@ -40,45 +44,17 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         "\n{:>6} {:>12} {:>10} {:>10} {:>8} {:>7} {:>7} {:>9} {:>11}",
         "turns", "state", "ext (nm)", "M3 (pN nm)", "r (nm)", "α (°)", "m", "2L2 (nm)", "G (pN nm)"
     );
+    const STATES: [&str; 4] = ["loop", "balance", "variational", "straight"];
     let n = 120;
     for i in 1..=n {
         let dlk = 0.25 * i as f64;
         let scene = GluedScene::new(dna, f, dlk)?;
-        let mut best: Option<(&str, f64)> = None;
-        let mut keep = |name: &'static str, g: f64| {
-            if best.is_none_or(|b| g < b.1) {
-                best = Some((name, g));
-            }
-        };
+        let mut rows: Vec<Row> = Vec::new();
         if let Ok((m3, g)) = straight_state(&scene) {
-            writeln!(csv, "{dlk},straight,{},{m3},,,0,0,{g}", dna.length_nm)?;
-            ext[3].push((dlk, dna.length_nm));
-            torque[3].push((dlk, m3));
-            keep("straight", g);
-            if i % 8 == 0 {
-                println!(
-                    "{dlk:>6.2} {:>12} {:>10.2} {m3:>10.3} {:>8} {:>7} {:>7} {:>9} {g:>11.2}",
-                    "straight", dna.length_nm, "", "", "0", "0"
-                );
-            }
+            rows.push((3, dna.length_nm, m3, None, g));
         }
         match loop_state(&scene) {
-            Ok(s) => {
-                keep("loop", s.free_energy_pn_nm);
-                writeln!(
-                    csv,
-                    "{dlk},loop,{},{},,,0,0,{}",
-                    s.extension_nm, s.torque_pn_nm, s.free_energy_pn_nm
-                )?;
-                ext[0].push((dlk, s.extension_nm));
-                torque[0].push((dlk, s.torque_pn_nm));
-                if i % 8 == 0 {
-                    println!(
-                        "{dlk:>6.2} {:>12} {:>10.2} {:>10.3} {:>8} {:>7} {:>7} {:>9} {:>11.2}",
-                        "loop", s.extension_nm, s.torque_pn_nm, "", "", "0", "0", s.free_energy_pn_nm
-                    );
-                }
-            }
+            Ok(s) => rows.push((0, s.extension_nm, s.torque_pn_nm, None, s.free_energy_pn_nm)),
             // outside its existence range the loop state is a typed domain error, not a failure
             Err(plectoneme::SolveError::Domain(_)) => {}
             Err(e) => failed.push(format!("turns {dlk}, loop: {e}")),
@@ -87,35 +63,34 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             // the glued plectoneme exists only between its first turn and the length limit
             if let Ok(p) = solve(&scene, method) {
                 let g = p.free_energy_pn_nm(&scene, plectoneme::energy::Terms::default())?;
-                let name = if k == 1 { "balance" } else { "variational" };
-                keep(name, g);
-                writeln!(
-                    csv,
-                    "{dlk},{name},{},{},{},{},{},{},{g}",
-                    p.extension_nm,
-                    p.torque_pn_nm,
-                    p.radius_nm,
-                    p.pitch_angle_rad.to_degrees(),
-                    p.turns,
-                    p.plectoneme_length_nm
-                )?;
-                ext[k].push((dlk, p.extension_nm));
-                torque[k].push((dlk, p.torque_pn_nm));
-                if i % 8 == 0 {
-                    println!(
-                        "{dlk:>6.2} {name:>12} {:>10.2} {:>10.3} {:>8.3} {:>7.2} {:>7.3} {:>9.1} {g:>11.2}",
-                        p.extension_nm,
-                        p.torque_pn_nm,
-                        p.radius_nm,
-                        p.pitch_angle_rad.to_degrees(),
-                        p.turns,
-                        p.plectoneme_length_nm
-                    );
-                }
+                let helix = [p.radius_nm, p.pitch_angle_rad.to_degrees(), p.turns, p.plectoneme_length_nm];
+                rows.push((k, p.extension_nm, p.torque_pn_nm, Some(helix), g));
             }
         }
-        if let Some((name, g)) = best {
-            lowest.push((dlk, name, g));
+        for &(k, e, m3, helix, g) in &rows {
+            let name = STATES[k];
+            let [r, a, m, l2] = helix.map_or([f64::NAN, f64::NAN, 0.0, 0.0], |h| h);
+            let opt = |v: f64| if v.is_nan() { String::new() } else { v.to_string() };
+            writeln!(csv, "{dlk},{name},{e},{m3},{},{},{m},{l2},{g}", opt(r), opt(a))?;
+            ext[k].push((dlk, e));
+            torque[k].push((dlk, m3));
+            if i % 8 == 0 {
+                let opt = |v: f64, w: usize, d: usize| {
+                    if v.is_nan() {
+                        String::new()
+                    } else {
+                        format!("{v:>w$.d$}")
+                    }
+                };
+                println!(
+                    "{dlk:>6.2} {name:>12} {e:>10.2} {m3:>10.3} {:>8} {:>7} {m:>7.3} {l2:>9.1} {g:>11.2}",
+                    opt(r, 8, 3),
+                    opt(a, 7, 2)
+                );
+            }
+        }
+        if let Some(&(k, _, _, _, g)) = rows.iter().min_by(|x, y| x.4.total_cmp(&y.4)) {
+            lowest.push((dlk, STATES[k], g));
         }
     }
     let cross = lowest.windows(2).find(|w| w[0].1 == "straight" && w[1].1 != "straight");

@@ -32,8 +32,7 @@ fn s_max(l: &EndLoop<f64>) -> f64 {
 
 type State = [f64; 9];
 
-fn rhs(y: &State, m3_over_kb: f64) -> State {
-    let _ = m3_over_kb;
+fn rhs(y: &State) -> State {
     let t = Vector3::new(y[3], y[4], y[5]);
     let m = Vector3::new(y[6], y[7], y[8]);
     let dt = m.cross(&t) / KB;
@@ -43,7 +42,6 @@ fn rhs(y: &State, m3_over_kb: f64) -> State {
 
 /// Dormand–Prince 5(4) with step-size control, landing exactly on each requested output point.
 fn integrate(y0: State, s_out: &[f64], tol: f64) -> Vec<State> {
-    const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
     const A: [[f64; 6]; 7] = [
         [0.0; 6],
         [0.2, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -64,7 +62,6 @@ fn integrate(y0: State, s_out: &[f64], tol: f64) -> Vec<State> {
         187.0 / 2100.0,
         1.0 / 40.0,
     ];
-    let _ = C;
     let mut out = Vec::with_capacity(s_out.len());
     let (mut s, mut y) = (0.0f64, y0);
     let dir = if s_out.last().copied().unwrap_or(0.0) < 0.0 { -1.0 } else { 1.0 };
@@ -77,7 +74,7 @@ fn integrate(y0: State, s_out: &[f64], tol: f64) -> Vec<State> {
             let last = (s + h - target) * dir >= 0.0;
             let hh = if last { target - s } else { h };
             let mut k = [[0.0; 9]; 7];
-            k[0] = rhs(&y, 0.0);
+            k[0] = rhs(&y);
             for i in 1..7 {
                 let mut yi = y;
                 for (j, kj) in k.iter().enumerate().take(i) {
@@ -85,7 +82,7 @@ fn integrate(y0: State, s_out: &[f64], tol: f64) -> Vec<State> {
                         *v += hh * A[i][j] * kj[n];
                     }
                 }
-                k[i] = rhs(&yi, 0.0);
+                k[i] = rhs(&yi);
             }
             let mut y5 = y;
             let mut err = 0.0f64;

@@ -232,3 +232,17 @@ fn lifted_large_duals_match_direct_small_duals() {
         }
     }
 }
+
+#[test]
+fn loop_fitted_to_a_length_has_that_length() {
+    // βL1/(2λ) = K(m) solved for z3 − 1 by bisection: the returned loop's length equals the request to the
+    // bisection's resolution (1e-15 in ln(z3 − 1), i.e. ~1e-15·|ln ε| relative in L1); a molecule longer than
+    // the loop at z3 − 1 = 1e-300 is returned homoclinic; a non-positive length is an error.
+    for length in [20.0, 60.0, 300.0] {
+        let l = EndLoop::with_length(F, KB, m3(1.3), length).unwrap();
+        let got = 2.0 * l.half_length_nm().unwrap();
+        assert!((got / length - 1.0).abs() < 1e-12, "asked {length}, got {got}");
+    }
+    assert_eq!(EndLoop::with_length(F, KB, m3(1.3), 1e6).unwrap().form(), LoopForm::Homoclinic);
+    assert_eq!(EndLoop::with_length(F, KB, m3(1.3), -1.0).unwrap_err().argument, "length_nm");
+}

@@ -155,13 +155,25 @@ fn residuals<D: DualNum<f64> + Copy>(
     method: GluedMethod,
     y: &SVector<D, 5>,
 ) -> Result<SVector<D, 5>, SolveError> {
-    let (lt, kt) = (scene.l_tilde(), scene.kt());
-    let (b, ell, s1, m, l1) = (y[0], y[1] * ELL_SCALE, y[2], y[3], y[4] * lt);
-    let c = Cut::new(b, ell, s1)?;
+    let c = Cut::new(y[0], y[1] * ELL_SCALE, y[2])?;
     let closure = match method {
         GluedMethod::Balance => c.balance_residual(),
         GluedMethod::Variational => c.pitch_residual(),
     };
+    let k = constraints(scene, &c, y[3], y[4] * scene.l_tilde())?;
+    Ok(SVector::from([k[0], closure, k[1], k[2], k[3]]))
+}
+
+/// The constraints every glued configuration obeys, [eq 13, link, length, loop ends], at the cut `c` with m
+/// turns and loop length L̃1.
+fn constraints<D: DualNum<f64> + Copy>(
+    scene: &GluedScene,
+    c: &Cut<D>,
+    m: D,
+    l1: D,
+) -> Result<SVector<D, 4>, SolveError> {
+    let (lt, kt) = (scene.l_tilde(), scene.kt());
+    let b = c.end_loop.b();
     let link = b * (lt / (2.0 * PI * kt)) + c.end_loop.writhe() + m * c.alpha.sin() * 2.0 - scene.delta_lk;
     let length = (l1 + c.helix_length(m) * 2.0) / lt - 1.0;
     let half = c
@@ -169,12 +181,13 @@ fn residuals<D: DualNum<f64> + Copy>(
         .half_length_nm()
         .ok_or_else(|| SolveError::Internal("loop became homoclinic: z3 − 1 underflowed".into()))?;
     let ends = (l1 * 0.5 - half) / lt;
-    Ok(SVector::from([c.tangency(), closure, link, length, ends]))
+    Ok(SVector::from([c.tangency(), link, length, ends]))
 }
 
-/// First root of the tangency function on s > 0 (the outer lobe: X² + Z² has a local maximum there), by a
-/// scan in steps of 0.02 up to s = 12 and bisection (60 halvings).
-fn first_tangency_root(b: f64, ell: f64) -> Result<f64, SolveError> {
+/// First root of the tangency function (eq 13) on s > 0 for the loop (b, ℓ = ln(z3 − 1)) (the outer lobe:
+/// X² + Z² has a local maximum there), by a scan in steps of 0.02 up to s = 12 and bisection (60 halvings).
+/// No root (b ≳ 1.18) is an error.
+pub fn first_tangency_root(b: f64, ell: f64) -> Result<f64, SolveError> {
     let t = |s: f64| Cut::new(b, ell, s).map(|c| c.tangency());
     let mut prev = (0.02, t(0.02)?);
     let mut s = 0.04;
@@ -437,10 +450,17 @@ impl crate::solve::ConstrainedProblem<5, 4> for GluedEnergy<'_> {
         Ok(self.terms.total(&self.state(y)?)? / self.scene.l_tilde())
     }
     fn constraints<D: DualNum<f64> + Copy>(&self, y: &SVector<D, 5>) -> Result<SVector<D, 4>, SolveError> {
-        let mut z = *y;
-        z[3] = y[3] * y[3];
-        let r = residuals(self.scene, GluedMethod::Balance, &z)?;
-        Ok(SVector::from([r[0], r[2], r[3], r[4]]))
+        let st = self.state(y)?;
+        constraints(self.scene, &st.cut, st.turns, st.loop_length)
+    }
+    fn objective_and_constraints<D: DualNum<f64> + Copy>(
+        &self,
+        y: &SVector<D, 5>,
+    ) -> Result<(D, SVector<D, 4>), SolveError> {
+        // one cut (end loop, position and tangent at s1) for both
+        let st = self.state(y)?;
+        let g = self.terms.total(&st)? / self.scene.l_tilde();
+        Ok((g, constraints(self.scene, &st.cut, st.turns, st.loop_length)?))
     }
     fn bounds(&self) -> (SVector<f64, 5>, SVector<f64, 5>) {
         // b: the tangency point exists for b ≲ 1.18; s1 on the outer lobe; ℓ = ln(z3 − 1) ∈ (−700, −1)

@@ -13,8 +13,7 @@
 //! final point (a minimum, not a saddle). Reaching the iteration limit is reported as failure, never success.
 use crate::error::SolveError;
 use argmin::core::{
-    CostFunction, Error as ArgminError, Executor, IterState, Problem, Solver, State, TerminationReason,
-    TerminationStatus, KV,
+    CostFunction, Error as ArgminError, Executor, IterState, Problem, Solver, State, TerminationReason, KV,
 };
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 use num_dual::{gradient, hessian, jacobian, DualNum};
@@ -25,6 +24,14 @@ pub trait ConstrainedProblem<const N: usize, const M: usize> {
     fn objective<D: DualNum<f64> + Copy>(&self, x: &SVector<D, N>) -> Result<D, SolveError>;
     /// The constraint residuals c(x) (each scaled to O(1)).
     fn constraints<D: DualNum<f64> + Copy>(&self, x: &SVector<D, N>) -> Result<SVector<D, M>, SolveError>;
+    /// Both at once, for the Lagrangian's Hessian; override when the two share expensive work (the default
+    /// evaluates them separately).
+    fn objective_and_constraints<D: DualNum<f64> + Copy>(
+        &self,
+        x: &SVector<D, N>,
+    ) -> Result<(D, SVector<D, M>), SolveError> {
+        Ok((self.objective(x)?, self.constraints(x)?))
+    }
     /// Open bounds (lower, upper) on the variables; ±∞ where unbounded.
     fn bounds(&self) -> (SVector<f64, N>, SVector<f64, N>) {
         (SVector::repeat(f64::NEG_INFINITY), SVector::repeat(f64::INFINITY))
@@ -85,8 +92,7 @@ fn local<P: ConstrainedProblem<N, M>, const N: usize, const M: usize>(
     let (c, j) = jacobian(|v| p.constraints(&v), x)?;
     let (_, _, h) = hessian(
         |v| {
-            let cv = p.constraints(&v)?;
-            let mut l = p.objective(&v)?;
+            let (mut l, cv) = p.objective_and_constraints(&v)?;
             for i in 0..M {
                 l += cv[i] * lambda[i];
             }
@@ -142,6 +148,9 @@ pub struct Sqp<const N: usize, const M: usize> {
     lambda: SVector<f64, M>,
     mu: f64,
     last: Option<(f64, f64, f64)>,
+    /// Derivatives at the accepted point with the updated multipliers, computed for the convergence test and
+    /// reused as the next iteration's start (they are the same evaluation).
+    next: Option<(SVector<f64, N>, Local<N, M>)>,
 }
 
 /// argmin's state for this solver: parameter and gradient are SVectors, Hessian an SMatrix, cost f64.
@@ -185,7 +194,10 @@ impl<'a, P: ConstrainedProblem<N, M>, const N: usize, const M: usize>
     ) -> Result<(SqpState<N>, Option<KV>), ArgminError> {
         let p: &P = problem.problem("sqp", |w| Ok(w.0))?;
         let x = state.take_param().ok_or_else(|| SolveError::Internal("no parameter".into()))?;
-        let loc = local(p, &x, &self.lambda)?;
+        let loc = match self.next.take() {
+            Some((xc, l)) if xc == x => l,
+            _ => local(p, &x, &self.lambda)?,
+        };
         let z = null_space(&loc.j);
         let scale = loc.h.amax().max(1.0);
         let mut hm = loc.h;
@@ -262,6 +274,7 @@ impl<'a, P: ConstrainedProblem<N, M>, const N: usize, const M: usize>
         self.last = Some((kkt, cres, eig_n));
         let converged = kkt <= self.options.tolerance && cres <= self.options.tolerance && eig_n > 0.0;
         let mut state = state.param(xn).cost(locn.g0).gradient(locn.g).hessian(locn.h);
+        self.next = Some((xn, locn));
         if converged {
             state = state.terminate_with(TerminationReason::SolverConverged);
         }
@@ -289,7 +302,7 @@ pub fn minimize<P: ConstrainedProblem<N, M>, const N: usize, const M: usize>(
     let l0 = local(problem, &x0, &SVector::zeros())?;
     let jt = l0.j.transpose();
     let lambda0 = (l0.j * jt).try_inverse().map(|inv| -(inv * l0.j * l0.g)).unwrap_or_else(SVector::zeros);
-    let solver = Sqp { options, lambda: lambda0, mu: 1.0, last: None };
+    let solver = Sqp { options, lambda: lambda0, mu: 1.0, last: None, next: None };
     let res = Executor::new(WrappedNM::<P, N, M>(problem), solver)
         .configure(|s| s.param(x0).max_iters(options.max_iterations))
         .run();
@@ -315,7 +328,6 @@ pub fn minimize<P: ConstrainedProblem<N, M>, const N: usize, const M: usize>(
             reason: reason.map(|r| r.text().to_string()).unwrap_or_else(|| "unknown".into()),
         });
     }
-    let _ = TerminationStatus::NotTerminated;
     Ok(SqpReport {
         x,
         multipliers: res.solver.lambda,
