@@ -11,7 +11,7 @@
 use plectoneme::energy::Terms;
 use plectoneme::params::Dna;
 use plectoneme::plectoneme::glued::{
-    first_tangency_root, solve, universal_helix, Cut, GluedMethod, GluedScene,
+    first_tangency_root, loop_state, solve, universal_helix, Cut, GluedMethod, GluedScene,
 };
 use plectoneme::plot::{Chart, Series};
 use plectoneme::solve::SqpOptions;
@@ -105,6 +105,28 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 eq.kkt_residual,
                 eq.iterations
             )?;
+            // and at the variational method's ΔLk, where the loop alone would need b ≥ 1.18 (or not):
+            let dlk_v = delta_lk_for_fraction(f, l, GluedMethod::Variational, 0.4);
+            let scene_v = GluedScene::new(dna, f, dlk_v)?;
+            let g_v = pair[1].free_energy_pn_nm(&scene_v, Terms::default())?;
+            match plectoneme::minimize_free_energy(&scene_v, Terms::default(), SqpOptions::default()) {
+                Ok(eq) => println!(
+                    "{f:>5} {l:>6} {:>12} {dlk_v:>6.1} {:>9} {:>8} {:>8.1e} {:>9.2} {:>9.4} {:>9.2}   G = {:.4} pN nm (variational plectoneme: {g_v:.4})",
+                    "min G", "—", "—", eq.state.turns, eq.state.plectoneme_length_nm, eq.state.torque_pn_nm,
+                    eq.state.extension_nm, eq.free_energy_pn_nm
+                ),
+                Err(plectoneme::SolveError::Domain(_)) => {
+                    let ls = loop_state(&scene_v)
+                        .map(|ls| format!("; the plain end loop, b = {:.4}: G = {:.4}", ls.b, ls.free_energy_pn_nm))
+                        .unwrap_or_default();
+                    println!(
+                        "{f:>5} {l:>6} {:>12} {dlk_v:>6.1}   no minimum inside the glued family: G falls to its edge \
+                         b → 1.18 (variational plectoneme: G = {g_v:.4} pN nm{ls})",
+                        "min G"
+                    )
+                }
+                Err(e) => return Err(e.into()),
+            }
             let (b, v) = (&pair[0], &pair[1]);
             ratios.push((
                 v.radius_nm / b.radius_nm,
@@ -137,8 +159,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     println!(
-        "minimize_free_energy (rows \"min G\", at the balance ΔLk): on the glued family G falls monotonically to the \
-         plectoneme-free end loop (m → 0), below the balance plectoneme's G; neither eq 17 nor eq 25 holds there \
+        "minimize_free_energy (rows \"min G\", at each method's ΔLk): on the glued family G falls monotonically \
+         with b (dG/db = (h − b)(2/c − L̃/kt) + P·h′ < 0), to the plectoneme-free end loop (m → 0) where the loop \
+         holds the link with b < 1.18, else to the family's edge; neither eq 17 nor eq 25 holds at the minimum \
          (docs/model.md §3)"
     );
 

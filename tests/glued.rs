@@ -247,7 +247,16 @@ fn loop_state_is_the_free_energy_minimum() {
     use plectoneme::energy::Terms;
     use plectoneme::plectoneme::loop_state;
     use plectoneme::solve::SqpOptions;
-    for (f, l, dlk) in [(1.0, 1000.0, 4.5), (3.0, 1250.0, 8.6), (0.5, 1500.0, 4.7)] {
+    // The last three links are beyond the balance method's reach (its helices would eat the whole rod): the
+    // minimizer's start comes from the long-rod closed forms of the family, not from either closure.
+    for (f, l, dlk) in [
+        (1.0, 1000.0, 4.5),
+        (3.0, 1250.0, 8.6),
+        (0.5, 1500.0, 4.7),
+        (1.0, 1000.0, 6.0),
+        (3.0, 1250.0, 12.0),
+        (0.5, 1500.0, 7.0),
+    ] {
         let scene = GluedScene::new(dna(l), f, dlk).unwrap();
         let ls = loop_state(&scene).unwrap();
         let eq = plectoneme::minimize_free_energy(&scene, Terms::default(), SqpOptions::default()).unwrap();
@@ -259,6 +268,15 @@ fn loop_state_is_the_free_energy_minimum() {
         );
         assert!((ls.b / eq.state.b - 1.0).abs() < 1e-8, "b {} vs {}", ls.b, eq.state.b);
         assert!((ls.extension_nm / eq.state.extension_nm - 1.0).abs() < 1e-9);
+    }
+    assert!(solve(&GluedScene::new(dna(1000.0), 1.0, 6.0).unwrap(), GluedMethod::Balance).is_err());
+    // Beyond the link the loop holds with a cut (b_loop ≥ 1.18; here b_loop = 1.42), G falls to the family's edge:
+    // a typed error naming ΔLk, not a reported minimum.
+    let scene = GluedScene::new(dna(1000.0), 1.0, 8.0).unwrap();
+    assert!(loop_state(&scene).unwrap().b > 1.18);
+    match plectoneme::minimize_free_energy(&scene, Terms::default(), SqpOptions::default()) {
+        Err(plectoneme::SolveError::Domain(e)) => assert_eq!(e.argument, "delta_lk"),
+        other => panic!("{other:?}"),
     }
 }
 
@@ -279,4 +297,64 @@ fn straight_and_loop_states_exist_in_their_ranges() {
     assert!(loop_state(&GluedScene::new(d, 3.0, limit * 1.001).unwrap()).is_err());
     let s = loop_state(&GluedScene::new(d, 3.0, 10.0).unwrap()).unwrap();
     assert!(s.residual < 1e-12 && s.b > 0.0 && s.b < 2.0);
+}
+
+/// The cut of the homoclinic loop at b as a function of b: a dual number in b carried through the tangency root
+/// s1(b) by implicit differentiation (ds1/db = −T_b/T_s from dual partials of eq 13), so every derived quantity
+/// carries its exact derivative along the family.
+fn cut_along_family(b: f64) -> Cut<num_dual::Dual64> {
+    use num_dual::Dual64;
+    use plectoneme::plectoneme::glued::first_tangency_root;
+    const ELL: f64 = -700.0; // homoclinic: z3 − 1 = e^−700, its effect is far below round-off
+    let s1 = first_tangency_root(b, ELL).unwrap();
+    let tb = Cut::new(Dual64::new(b, 1.0), Dual64::from(ELL), Dual64::from(s1)).unwrap().tangency().eps;
+    let ts = Cut::new(Dual64::from(b), Dual64::from(ELL), Dual64::new(s1, 1.0)).unwrap().tangency().eps;
+    Cut::new(Dual64::new(b, 1.0), Dual64::from(ELL), Dual64::new(s1, -tb / ts)).unwrap()
+}
+
+#[test]
+fn free_energy_falls_along_the_whole_glued_family() {
+    // Why minimize_free_energy can never land on eq 25 (docs/model.md §3, "G along the family"). Long-rod
+    // limit, units λ, F·λ: at fixed ΔLk the family is one curve in b, and with h(b) = (2r/sin2α)(1 + cos⁴α/(2r²)),
+    // P(b) = 2πΔLk − bL̃/kt − 2πW(b) ≥ 0 (2π × the helices' writhe) and c = √(1 − b²/4),
+    //     G(b) = 8c − L̃ + b²L̃/(2kt) + P·h,     dG/db = (h − b)(2/c − L̃/kt) + P·h′.
+    // (i) h − b > 0 (the helix's Gibbs energy per length exceeds the straight rod's: Δ/F = (h − b)·sin2α/(2r))
+    //     and h′ < 0 on the whole range of the cut, so dG/db < 0 wherever L̃ > 2kt/c: G has no stationary point
+    //     with m > 0 and falls to m = 0 (or to the edge b → 1.1885 of the family).
+    // (ii) the closed-form dG/db equals the exact derivative of the library's G (energy::Terms over
+    //     GluedState) along the family, to 1e-12 relative (both are exact: what remains is round-off in sums of
+    //     O(L̃) ≈ 160 terms, ~1e-14 observed).
+    use num_dual::DualNum;
+    use plectoneme::energy::{GluedState, Terms};
+    let (kt, mut worst_gap, mut worst_slope, mut worst_rel) =
+        (431.0 / 205.0, f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+    for i in 2..=118 {
+        let b = 0.01 * i as f64;
+        let c = cut_along_family(b);
+        let (s2, co) = ((c.alpha * 2.0).sin(), c.alpha.cos());
+        let h = c.r * 2.0 / s2 * (co * co * co * co / (c.r * c.r * 2.0) + 1.0);
+        assert!(h.re - b > 0.0 && h.eps < 0.0, "b = {b}: h − b = {}, h′ = {}", h.re - b, h.eps);
+        worst_gap = worst_gap.min(h.re - b);
+        worst_slope = worst_slope.max(h.eps);
+        for (f, l, dlk) in [(1.0, 1000.0, 6.5), (3.0, 1250.0, 14.0), (0.5, 1500.0, 7.5)] {
+            let lt = l / (205.0f64 / f).sqrt();
+            let p = -(c.end_loop.b() * lt / kt) - c.end_loop.writhe() * (2.0 * std::f64::consts::PI)
+                + 2.0 * std::f64::consts::PI * dlk;
+            let m = p / (c.alpha.sin() * (4.0 * std::f64::consts::PI));
+            let st =
+                GluedState { cut: c, turns: m, loop_length: -c.helix_length(m) * 2.0 + lt, length: lt, kt };
+            let dg = Terms::default().total(&st).unwrap().eps;
+            let cc = (1.0 - b * b / 4.0).sqrt();
+            let closed = (h.re - b) * (2.0 / cc - lt / kt) + p.re * h.eps;
+            assert!(
+                (dg / closed - 1.0).abs() < 1e-12,
+                "b = {b}, F = {f}: dG/db {dg} vs closed form {closed}"
+            );
+            worst_rel = worst_rel.max((dg / closed - 1.0).abs());
+            if p.re >= 0.0 {
+                assert!(dg < 0.0, "b = {b}, F = {f}: dG/db = {dg} on the feasible family");
+            }
+        }
+    }
+    println!("min (h − b) = {worst_gap:.4}, max h′ = {worst_slope:.4}, closed form vs G′ {worst_rel:.1e}");
 }

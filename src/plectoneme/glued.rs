@@ -480,13 +480,58 @@ impl crate::solve::ConstrainedProblem<5, 4> for GluedEnergy<'_> {
     }
     fn bounds(&self) -> (SVector<f64, 5>, SVector<f64, 5>) {
         // b: the tangency point exists for b ≲ 1.18; s1 on the outer lobe; ℓ = ln(z3 − 1) ∈ (−700, −1)
-        (SVector::from([0.02, -7.0, 0.05, -10.0, 0.0]), SVector::from([1.18, -0.01, 12.0, 10.0, 1.5]))
+        (SVector::from([0.02, -7.0, 0.05, -10.0, 0.0]), SVector::from([B_MAX_CUT, -0.01, 12.0, 10.0, 1.5]))
+    }
+}
+
+/// Upper bound on b inside the glued family (the tangency point of eq 13 disappears at b ≈ 1.1885).
+const B_MAX_CUT: f64 = 1.18;
+
+/// A start on the glued family from the long-rod (homoclinic) closed forms, independent of either closure:
+/// for b on a grid of (0.02, 1.18) (step 0.05, or 0.01 when that finds fewer than three points) the cut gives
+/// s1, r, α; the link gives m and the length gives L̃1; the feasible b (m > 0 and L̃1 > 2s1 + 2) are an
+/// interval, and the start is its midpoint, with ℓ from K ≈ ln(4/√m1) = βL̃1/2. No feasible b is a typed
+/// error naming ΔLk.
+fn family_start(scene: &GluedScene) -> Result<SVector<f64, 5>, SolveError> {
+    let (lt, kt) = (scene.l_tilde(), scene.kt());
+    let point = |b: f64| -> Option<SVector<f64, 5>> {
+        let s1 = first_tangency_root(b, -700.0).ok()?;
+        let c = Cut::new(b, -700.0, s1).ok()?;
+        let m = (scene.delta_lk - b * lt / (2.0 * PI * kt) - c.end_loop.writhe()) / (2.0 * c.alpha.sin());
+        let l1 = lt - 2.0 * c.helix_length(m);
+        let ell = (16.0 * (1.0 - c.end_loop.z1())).ln() - c.end_loop.beta() * l1;
+        (m > 0.0 && l1 > 2.0 * s1 + 2.0 && ell.is_finite() && ell < -1.0)
+            .then(|| SVector::from([b, ell / ELL_SCALE, s1, m.sqrt(), l1 / lt]))
+    };
+    // a coarse grid first (23 cuts); the fine one (116) only when the feasible interval is narrower than it
+    let grid = |step: f64, n: usize| -> Vec<f64> {
+        (1..=n).map(|i| step * i as f64).filter(|&b| b >= 0.02 && point(b).is_some()).collect()
+    };
+    let mut feasible = grid(0.05, 23);
+    if feasible.len() < 3 {
+        feasible = grid(0.01, 117);
+    }
+    match (feasible.first(), feasible.last()) {
+        (Some(&lo), Some(&hi)) => {
+            // the grid's feasible points nearest the midpoint (the set is an interval up to grid resolution)
+            let mid = 0.5 * (lo + hi);
+            let b = feasible.iter().copied().min_by(|a, c| (a - mid).abs().total_cmp(&(c - mid).abs()));
+            b.and_then(point).ok_or_else(|| SolveError::Internal("glued family start vanished".into()))
+        }
+        _ => Err(SolveError::Domain(DomainError::new(
+            "minimize_free_energy",
+            "delta_lk",
+            scene.delta_lk,
+            "a link some glued configuration holds at this length and force: for some b < 1.18, more than \
+             twist and loop writhe (m > 0 turns) with a loop left (L1 > 2s1)",
+        ))),
     }
 }
 
 /// Minimize the zero-temperature free energy G (the sum of `terms`) over the glued family at the scene's
 /// force and link, under the constraints (tangency eq 13, link, length, loop ends eq 18b), with argmin's
-/// executor running the exact-Hessian SQP of [`crate::solve::sqp`] from the balance solution.
+/// executor running the exact-Hessian SQP of [`crate::solve::sqp`] from a start built from the long-rod
+/// closed forms (`family_start`: the midpoint of the family's feasible range of b, not either closure's solution).
 ///
 /// The result is what the free energy says, not what the paper assumes: on the glued family G decreases
 /// towards m = 0, so the minimum is the end loop without plectoneme (m → 0), and neither eq 17 nor eq 25 holds
@@ -496,18 +541,29 @@ pub fn minimize_free_energy(
     terms: crate::energy::Terms,
     options: crate::solve::SqpOptions,
 ) -> Result<Equilibrium, SolveError> {
-    let start = solve(scene, GluedMethod::Balance)?;
+    let y0 = family_start(scene)?;
     let lam = scene.lambda_nm();
     let lt = scene.l_tilde();
-    let y0 = SVector::from([
-        start.b,
-        start.ln_z3_minus_1 / ELL_SCALE,
-        start.s1_nm / lam,
-        start.turns.sqrt(),
-        start.loop_length_nm / lam / lt,
-    ]);
     let problem = GluedEnergy { scene, terms };
-    let rep = crate::solve::minimize(&problem, y0, options)?;
+    let rep = match crate::solve::minimize(&problem, y0, options) {
+        Ok(rep) => rep,
+        // G falls monotonically towards larger b along the family (docs/model.md §3); when the link is more
+        // than the plectoneme-free loop can hold with a cut (b_loop ≥ the bound), the infimum is the family's
+        // edge, not a minimum: say so rather than report a bare non-convergence
+        Err(SolveError::NotConverged { .. }) | Err(SolveError::Internal(_))
+            if loop_state(scene).map_or(true, |ls| ls.b >= B_MAX_CUT) =>
+        {
+            return Err(SolveError::Domain(DomainError::new(
+                "minimize_free_energy",
+                "delta_lk",
+                scene.delta_lk,
+                "a link the plectoneme-free end loop holds with b below the cut's limit 1.18: beyond it G \
+                 falls to the glued family's edge (b → 1.18, where the tangency point disappears) and has \
+                 no minimum inside the family",
+            )))
+        }
+        Err(e) => return Err(e),
+    };
     let y = rep.x;
     let c = Cut::new(y[0], y[1] * ELL_SCALE, y[2])?;
     let st = problem.state(&y)?;
