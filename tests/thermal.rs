@@ -438,3 +438,49 @@ fn a_sweep_of_negative_turns_finds_the_mirrored_transition() {
         assert_eq!(a.kind, b.kind);
     }
 }
+
+#[test]
+fn the_coexistence_branch_ends_where_its_torque_meets_the_tails_limit_or_its_radius_the_hard_core() {
+    // The plectoneme phase exists in a window of force and salt (docs/model.md §5, "Where the coexistence
+    // construction has a plectoneme"). Its two edges have different causes, checked here from the boundary the
+    // solver itself finds (bisection on the phase's existence, not a tabulated value):
+    // * low salt / low force: the coexistence torque τ* rises to the tails' maximum torque τ_max (the helix stops
+    //   beating the tails before the straight state ends) — just inside the edge τ*/τ_max > 0.99;
+    // * high force: the helix radius falls onto the hard core r = 1 nm — just inside the edge r* < 1.05 nm.
+    // Bisection to 1e-6 relative in the parameter; the 1 % and 5 % margins are what the phase's first-order
+    // approach to the edge leaves at that distance (observed τ*/τ_max = 0.9996 and r* = 1.0009 nm).
+    let sc = |f: f64, c: f64| {
+        ThermalScene::new(
+            Dna { length_nm: 1430.0, bend_modulus_pn_nm2: 175.0, twist_modulus_pn_nm2: 411.0 },
+            Conditions { force_pn: f, salt_molar: c, ..Conditions::default() },
+            ThermalTerms::default(),
+            1.0,
+        )
+        .unwrap()
+    };
+    let edge = |mut inside: f64, mut outside: f64, at: &dyn Fn(f64) -> ThermalScene| {
+        for _ in 0..60 {
+            let m = (inside * outside).sqrt();
+            if coexistence_phase(&at(m)).is_ok() {
+                inside = m
+            } else {
+                outside = m
+            }
+            if (inside / outside - 1.0).abs() < 1e-6 {
+                break;
+            }
+        }
+        (inside, coexistence_phase(&at(inside)).unwrap(), coexistence_phase(&at(outside)).unwrap_err())
+    };
+    // salt edge at 3 pN (between 1 mM, no branch, and 0.14 M)
+    let (c, ph, err) = edge(0.14, 0.001, &|c| sc(3.0, c));
+    let tmax = sc(3.0, c).max_torque_pn_nm();
+    println!("salt edge at 3 pN: {c:.5} M, τ*/τ_max = {:.5}; outside: {err}", ph.torque_pn_nm / tmax);
+    assert!(ph.torque_pn_nm / tmax > 0.99 && c > 0.001 && c < 0.14);
+    assert!(err.to_string().contains("maximum torque"), "{err}");
+    // force edge at 0.14 M (between 3 pN and 100 pN, no branch)
+    let (f, ph, err) = edge(3.0, 100.0, &|f| sc(f, 0.14));
+    println!("force edge at 0.14 M: {f:.4} pN, r* = {:.6} nm; outside: {err}", ph.radius_nm);
+    assert!(ph.radius_nm < 1.05 && f > 3.0 && f < 100.0);
+    assert!(err.to_string().contains("hard-core"), "{err}");
+}
