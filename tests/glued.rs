@@ -268,6 +268,19 @@ fn loop_state_is_the_free_energy_minimum() {
         );
         assert!((ls.b / eq.state.b - 1.0).abs() < 1e-8, "b {} vs {}", ls.b, eq.state.b);
         assert!((ls.extension_nm / eq.state.extension_nm - 1.0).abs() < 1e-9);
+        // Euler–Lagrange: the torque dG/dΔLk/2π that G defines (the link multiplier) is the loop's twist moment
+        // M3, to 1e-10 relative (the multiplier is the KKT solve's, converged to a scaled residual ≤ 1e-11;
+        // observed ≤ 2.5e-12)
+        println!(
+            "F = {f}, ΔLk = {dlk}: dG/dΔLk/2π / M3 − 1 = {:.1e}",
+            eq.link_torque_pn_nm / eq.state.torque_pn_nm - 1.0
+        );
+        assert!(
+            (eq.link_torque_pn_nm / eq.state.torque_pn_nm - 1.0).abs() < 1e-10,
+            "dG/dΔLk/2π = {} vs M3 = {}",
+            eq.link_torque_pn_nm,
+            eq.state.torque_pn_nm
+        );
     }
     assert!(solve(&GluedScene::new(dna(1000.0), 1.0, 6.0).unwrap(), GluedMethod::Balance).is_err());
     // Beyond the link the loop holds with a cut (b_loop ≥ 1.18; here b_loop = 1.42), G falls to the family's edge:

@@ -430,6 +430,10 @@ pub struct Equilibrium {
     pub pitch_angle_residual: f64,
     /// The corrected balance equation (eq 17) at the minimizer.
     pub balance_residual: f64,
+    /// The torque the free energy itself defines, dG/dΔLk/2π = −λ_link·(G's scale)/2π, in pN·nm (the link
+    /// constraint's multiplier λ_link). A Kirchhoff equilibrium has it equal to the twist moment M3
+    /// (`state.torque_pn_nm`): the Euler–Lagrange condition that the torque is conjugate to the link.
+    pub link_torque_pn_nm: f64,
     /// SQP iterations.
     pub iterations: u64,
     /// argmin's termination reason.
@@ -581,6 +585,8 @@ pub fn minimize_free_energy(
         reduced_hessian_min_eigenvalue: rep.reduced_hessian_min_eigenvalue,
         pitch_angle_residual: c.pitch_residual(),
         balance_residual: c.balance_residual(),
+        // L = G/(L̃·Fλ) + λ·c with c_link = link − ΔLk, so dG/dΔLk = −λ_link·L̃·Fλ (pN·nm per turn)
+        link_torque_pn_nm: -rep.multipliers[1] * lt * e / (2.0 * PI),
         iterations: rep.iterations,
         termination: rep.termination,
     })
