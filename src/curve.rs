@@ -238,6 +238,16 @@ impl Scene {
     }
 }
 
+/// The name of the stretched part's term: Moroz–Nelson tails, or the straight elastic rod when they are off.
+fn tails_term_name(tails: bool) -> &'static str {
+    use crate::plectoneme::coexistence::{ElasticTails, Tails, ThermalTerm};
+    if tails {
+        Tails::NAME
+    } else {
+        ElasticTails::NAME
+    }
+}
+
 fn from_straight(s: &StraightState, tails: bool) -> Point {
     Point {
         turns: s.turns,
@@ -251,7 +261,7 @@ fn from_straight(s: &StraightState, tails: bool) -> Point {
         free_energy_pn_nm: s.free_energy_pn_nm,
         slope_nm_per_turn: s.slope_nm_per_turn,
         stable: true,
-        terms: vec![(if tails { "tails" } else { "elastic_tails" }.into(), s.free_energy_pn_nm)],
+        terms: vec![(tails_term_name(tails).into(), s.free_energy_pn_nm)],
         residuals: vec![],
     }
 }
@@ -345,7 +355,10 @@ impl<'a> PlectonemeBranch<'a> {
                     free_energy_pn_nm: s.free_energy_pn_nm,
                     slope_nm_per_turn: s.slope_nm_per_turn,
                     stable: true,
-                    terms: vec![],
+                    terms: vec![
+                        (tails_term_name(sc.terms.tails).into(), s.tails_free_energy_pn_nm),
+                        ("plectoneme_twist".into(), s.plectoneme_free_energy_pn_nm),
+                    ],
                     residuals: vec![],
                 })
             }

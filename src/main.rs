@@ -314,14 +314,25 @@ fn csv_table(l: &Loaded, curve: &Curve, seconds: f64) -> String {
     for n in &curve.notes {
         writeln!(s, "# note: {}", one_line(n)).ok();
     }
+    // every term any point reports, in order of first appearance: one energy column each
+    let mut names: Vec<&str> = Vec::new();
+    for (n, _) in curve.points.iter().flat_map(|p| &p.terms) {
+        if !names.contains(&n.as_str()) {
+            names.push(n);
+        }
+    }
     s.push_str(
         "turns,state,extension_nm,torque_pn_nm,radius_nm,pitch_angle_deg,plectoneme_turns,plectoneme_length_nm,\
-         free_energy_pn_nm,stable\n",
+         free_energy_pn_nm,stable,slope_nm_per_turn",
     );
+    for n in &names {
+        write!(s, ",energy_{n}_pn_nm").ok();
+    }
+    s.push('\n');
     for p in &curve.points {
-        writeln!(
+        write!(
             s,
-            "{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{}",
             p.turns,
             p.branch.name(),
             p.extension_nm,
@@ -331,9 +342,14 @@ fn csv_table(l: &Loaded, curve: &Curve, seconds: f64) -> String {
             p.plectoneme_turns,
             p.plectoneme_length_nm,
             p.free_energy_pn_nm,
-            p.stable
+            p.stable,
+            p.slope_nm_per_turn
         )
         .ok();
+        for n in &names {
+            write!(s, ",{}", fmt_opt(p.terms.iter().find(|t| t.0 == *n).map(|t| t.1))).ok();
+        }
+        s.push('\n');
     }
     s
 }

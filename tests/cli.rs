@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 const HEADER: &str = "turns,state,extension_nm,torque_pn_nm,radius_nm,pitch_angle_deg,plectoneme_turns,\
-                      plectoneme_length_nm,free_energy_pn_nm,stable";
+                      plectoneme_length_nm,free_energy_pn_nm,stable,slope_nm_per_turn";
 
 /// A fresh directory under the system's temp dir, removed when dropped.
 struct TempDir(PathBuf);
@@ -82,6 +82,9 @@ struct Row {
     turns: f64,
     state: String,
     values: Vec<Option<f64>>,
+    /// (term, energy in pN·nm) of the `energy_<term>_pn_nm` columns the row fills.
+    energies: Vec<(String, f64)>,
+    slope: f64,
     stable: bool,
 }
 
@@ -89,11 +92,21 @@ struct Row {
 fn parse_csv(csv: &str) -> (Vec<String>, Vec<Row>) {
     let comments: Vec<String> = csv.lines().take_while(|l| l.starts_with('#')).map(String::from).collect();
     let mut lines = csv.lines().skip(comments.len());
-    assert_eq!(lines.next().unwrap(), HEADER);
+    let header = lines.next().unwrap();
+    let terms: Vec<String> = header
+        .strip_prefix(HEADER)
+        .unwrap_or_else(|| panic!("header: {header}"))
+        .split(',')
+        .skip(1)
+        .map(|c| {
+            let t = c.strip_prefix("energy_").and_then(|c| c.strip_suffix("_pn_nm"));
+            t.unwrap_or_else(|| panic!("column {c}")).to_string()
+        })
+        .collect();
     let rows = lines
         .map(|l| {
             let f: Vec<&str> = l.split(',').collect();
-            assert_eq!(f.len(), 10, "{l}");
+            assert_eq!(f.len(), 11 + terms.len(), "{l}");
             let values: Vec<Option<f64>> = f[2..9]
                 .iter()
                 .map(|v| {
@@ -109,6 +122,13 @@ fn parse_csv(csv: &str) -> (Vec<String>, Vec<Row>) {
                 state: f[1].to_string(),
                 values,
                 stable: f[9].parse().unwrap_or_else(|_| panic!("stable: {l}")),
+                slope: f[10].parse().unwrap_or_else(|_| panic!("slope: {l}")),
+                energies: terms
+                    .iter()
+                    .zip(&f[11..])
+                    .filter(|(_, v)| !v.is_empty())
+                    .map(|(t, v)| (t.clone(), v.parse().unwrap_or_else(|_| panic!("{t}: {l}"))))
+                    .collect(),
             }
         })
         .collect();
@@ -178,6 +198,25 @@ fn the_default_run_writes_the_documented_csv_and_svg() {
         let helix = r.values[2].is_some() && r.values[3].is_some();
         assert_eq!(helix, r.state == "plectoneme", "radius and pitch angle only on the plectonemic branch");
         assert!(r.values[4..].iter().all(|v| v.is_some()));
+        // G is the sum of its terms, each in its column (to the round-off of a 6-term sum of ~2000 pN·nm values)
+        let names: Vec<&str> = r.energies.iter().map(|e| e.0.as_str()).collect();
+        let want: &[&str] = if r.state == "straight" {
+            &["tails"]
+        } else {
+            &["tails", "helix_bending", "helix_twist", "helix_entropy", "helix_electrostatics", "end_loop"]
+        };
+        assert_eq!(names, want, "turns {}", r.turns);
+        let sum: f64 = r.energies.iter().map(|e| e.1).sum();
+        let scale: f64 = r.energies.iter().map(|e| e.1.abs()).sum();
+        let g = r.values[6].unwrap();
+        assert!((sum - g).abs() <= 1e-13 * scale, "turns {}: Σ terms {sum} vs G {g}", r.turns);
+        // the extension falls with turns on both branches (d ext/dΔLk = 0 only at ΔLk = 0, by symmetry)
+        assert!(
+            r.slope < 0.0 || (r.turns == 0.0 && r.slope == 0.0),
+            "slope {} at turns {}",
+            r.slope,
+            r.turns
+        );
         *stable_per_turn.entry(r.turns.to_string()).or_default() += r.stable as usize;
     }
     assert!(stable_per_turn.values().all(|&n| n == 1), "exactly one stable state per turn value");

@@ -43,8 +43,12 @@ pub struct MarkoState {
     pub torque_pn_nm: f64,
     /// Extension in nm.
     pub extension_nm: f64,
-    /// G in pN·nm.
+    /// G in pN·nm: the sum of the next two.
     pub free_energy_pn_nm: f64,
+    /// The stretched phase's part of G, (1 − x)·L·f(τ), in pN·nm.
+    pub tails_free_energy_pn_nm: f64,
+    /// The plectoneme phase's part of G, x·L·kT·P·ω_p²/2, in pN·nm.
+    pub plectoneme_free_energy_pn_nm: f64,
     /// Slope in nm/turn.
     pub slope_nm_per_turn: f64,
 }
@@ -116,14 +120,17 @@ pub fn state(
     }
     let kp = sc.derived.kt_pn_nm * plectoneme_twist_nm;
     let t = p.torque_pn_nm;
-    let g = (1.0 - x) * l * sc.tails_free_energy(t)? + x * l * kp * p.plectoneme_link_density.powi(2) / 2.0;
+    let (g_tails, g_plectoneme) =
+        ((1.0 - x) * l * sc.tails_free_energy(t)?, x * l * kp * p.plectoneme_link_density.powi(2) / 2.0);
     let sign = turns.signum();
     Ok(MarkoState {
         turns,
         plectoneme_fraction: x,
         torque_pn_nm: sign * t,
         extension_nm: (1.0 - x) * l * p.extension_per_length,
-        free_energy_pn_nm: g,
+        free_energy_pn_nm: g_tails + g_plectoneme,
+        tails_free_energy_pn_nm: g_tails,
+        plectoneme_free_energy_pn_nm: g_plectoneme,
         slope_nm_per_turn: sign * p.slope_nm_per_turn,
     })
 }
