@@ -53,7 +53,8 @@ enum Command {
 
 #[derive(Args, Debug)]
 struct SceneArgs {
-    /// A scene file (TOML), or a built-in scene name: default, fig2, fig3, fig4, fig5a.
+    /// A scene file (TOML), or a built-in scene name: default, fig2, fig3, fig4, fig5a, fig4_forces,
+    /// fig5a_lengths (`plectoneme scenes` lists them).
     #[arg(default_value = "default")]
     scene: String,
     /// Override a scene key before the scene is checked, e.g. `dna.length_nm=1000` or
@@ -109,6 +110,8 @@ struct Loaded {
     name: String,
     scene: Scene,
     turns: Vec<f64>,
+    /// The `[family]` members (value, scene file, scene); empty for a single curve.
+    members: Vec<(f64, SceneFile, Scene)>,
 }
 
 fn load(args: &SceneArgs) -> Result<Loaded, Failure> {
@@ -161,7 +164,12 @@ fn load(args: &SceneArgs) -> Result<Loaded, Failure> {
     };
     file.name = Some(name.clone());
     let (scene, turns) = file.build()?;
-    Ok(Loaded { file, origin, name, scene, turns })
+    let members = file
+        .family_members()?
+        .into_iter()
+        .map(|(v, f)| f.build().map(|(sc, _)| (v, f, sc)))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Loaded { file, origin, name, scene, turns, members })
 }
 
 /// A progress bar on stderr, drawn only when stderr is a terminal and the run has taken more than a second.
@@ -276,11 +284,11 @@ fn describe_scene(l: &Loaded) -> String {
 
 /// The CSV: `#` comment lines (version, scene as TOML, convergence report), then the header and one row per
 /// computed point.
-fn csv_table(l: &Loaded, curve: &Curve, seconds: f64) -> String {
+fn csv_table(name: &str, file: &SceneFile, turn_values: usize, curve: &Curve, seconds: f64) -> String {
     let mut s = String::new();
-    writeln!(s, "# plectoneme {VERSION}: rotation-extension and torque curve of scene `{}`", l.name).ok();
+    writeln!(s, "# plectoneme {VERSION}: rotation-extension and torque curve of scene `{name}`").ok();
     writeln!(s, "# scene (as computed, every key written out):").ok();
-    for line in l.file.to_toml().lines() {
+    for line in file.to_toml().lines() {
         writeln!(s, "{}", if line.is_empty() { "#".to_string() } else { format!("# {line}") }).ok();
     }
     let count = |b: Branch| curve.points.iter().filter(|p| p.branch == b).count();
@@ -290,7 +298,7 @@ fn csv_table(l: &Loaded, curve: &Curve, seconds: f64) -> String {
         curve.points.len(),
         count(Branch::Straight),
         count(Branch::Plectoneme),
-        l.turns.len(),
+        turn_values,
         curve.failed.len()
     )
     .ok();
@@ -444,37 +452,10 @@ fn failure_message(failed: &[FailedPoint], csv: Option<&Path>) -> String {
     s
 }
 
-fn curve_cmd(args: &CurveArgs) -> Result<(), Failure> {
-    let l = load(&args.scene)?;
-    prepare_out(&args.out)?;
-    let t0 = Instant::now();
-    let mut progress = Progress::new(l.turns.len());
-    let curve = compute(&l.scene, &l.turns, &mut |done| progress.update(done));
-    progress.finish();
-    let seconds = t0.elapsed().as_secs_f64();
-    // both branches exactly at the buckling point, for its marker
-    let at_buckling = match &curve.buckling {
-        Some(b) => compute(&l.scene, &[b.turns], &mut |_| {}).points,
-        None => Vec::new(),
-    };
-    let csv_path = args.out.join(format!("{}.csv", l.name));
-    let svg_path = args.out.join(format!("{}.svg", l.name));
-    let torque_path = args.out.join(format!("{}_torque.svg", l.name));
-    let contents = [
-        (&csv_path, csv_table(&l, &curve, seconds)),
-        (
-            &svg_path,
-            chart(&l, &curve, &at_buckling, "extension", "extension (nm)", |p| p.extension_nm)
-                .to_svg(760.0, 460.0),
-        ),
-        (
-            &torque_path,
-            chart(&l, &curve, &at_buckling, "torque", "torque (pN·nm)", |p| p.torque_pn_nm)
-                .to_svg(760.0, 460.0),
-        ),
-    ];
+/// Write every (path, contents) through temporary files, renamed into place only once all are written.
+fn write_all(contents: &[(&PathBuf, String)]) -> Result<(), Failure> {
     let mut tmps = Vec::new();
-    for (path, text) in &contents {
+    for (path, text) in contents {
         match write_temp(path, text) {
             Ok(tmp) => tmps.push((tmp, *path)),
             Err(e) => {
@@ -489,39 +470,255 @@ fn curve_cmd(args: &CurveArgs) -> Result<(), Failure> {
         std::fs::rename(tmp, path)
             .map_err(|e| Failure::Run(format!("cannot write `{}`: {e}", path.display())))?;
     }
+    Ok(())
+}
+
+/// The JSON fields that describe one computed curve (buckling point, branches, failures, notes).
+fn curve_fields(curve: &Curve, turn_values: usize) -> serde_json::Map<String, serde_json::Value> {
     let b = curve.buckling.as_ref();
+    let count = |br: Branch| curve.points.iter().filter(|p| p.branch == br).count();
+    let v = json!({
+        "buckling_turns": b.map(|b| b.turns),
+        "buckling_kind": b.map(|b| kind_name(b.kind)),
+        "extension_jump_nm": b.map(|b| b.extension_jump_nm),
+        "torque_jump_pn_nm": b.map(|b| b.torque_jump_pn_nm),
+        "torque_plateau_pn_nm": b.map(|b| b.torque_plateau_pn_nm),
+        "slope_nm_per_turn": b.map(|b| b.slope_nm_per_turn),
+        "radius_nm": b.and_then(|b| b.radius_nm),
+        "pitch_angle_deg": b.and_then(|b| b.pitch_angle_deg),
+        "turn_values": turn_values,
+        "points": curve.points.len(),
+        "straight_points": count(Branch::Straight),
+        "plectoneme_points": count(Branch::Plectoneme),
+        "straight_range": curve.straight_range.map(|(a, b)| [a, b]),
+        "plectoneme_range": curve.plectoneme_range.map(|(a, b)| [a, b]),
+        "straight_metastable": curve.straight_metastable.map(|(a, b)| [a, b]),
+        "plectoneme_metastable": curve.plectoneme_metastable.map(|(a, b)| [a, b]),
+        "failed_points": curve.failed.len(),
+        "failed": curve.failed.iter().map(|f| json!({
+            "turns": f.turns, "branch": f.branch.name(), "reason": f.reason
+        })).collect::<Vec<_>>(),
+        "notes": curve.notes,
+    });
+    match v {
+        serde_json::Value::Object(m) => m,
+        _ => unreachable!("a JSON object literal"),
+    }
+}
+
+/// One member of a `[family]` run.
+struct MemberRun {
+    value: f64,
+    file: SceneFile,
+    curve: Curve,
+    /// Both branches exactly at the buckling point (empty without one), for the vertical jump.
+    at_buckling: Vec<Point>,
+    csv_path: PathBuf,
+    seconds: f64,
+}
+
+/// A family member's value as a label with its symbol and unit (`F = 2 pN`).
+fn family_label(key: &str, v: f64) -> String {
+    match key {
+        "dna.length_nm" => format!("L = {v} nm"),
+        "dna.bend_modulus_pn_nm2" => format!("Kb = {v} pN·nm²"),
+        "dna.twist_modulus_pn_nm2" => format!("Kt = {v} pN·nm²"),
+        "conditions.force_pn" => format!("F = {v} pN"),
+        "conditions.salt_molar" => format!("salt {v} M"),
+        "conditions.temperature_k" => format!("T = {v} K"),
+        "model.plectoneme_twist_nm" => format!("P = {v} nm"),
+        _ => format!("{} = {v}", key.rsplit('.').next().unwrap_or_default()),
+    }
+}
+
+/// The family's observable vs turns: one series per member, its stable state at each turn value (the
+/// curve an experiment follows; the buckling jump is the step between its two branches).
+fn family_chart(
+    l: &Loaded,
+    runs: &[MemberRun],
+    what: &str,
+    y_label: &str,
+    value: fn(&Point) -> f64,
+) -> Chart {
+    let series = runs
+        .iter()
+        .map(|r| {
+            let mut points: Vec<(f64, f64)> =
+                r.curve.points.iter().filter(|p| p.stable).map(|p| (p.turns, value(p))).collect();
+            // the jump drawn vertically at the buckling point: the branch stable before it first
+            if let Some(b) = &r.curve.buckling {
+                let before = r.curve.points.iter().rfind(|p| p.stable && p.turns < b.turns);
+                let mut jump: Vec<&Point> = r.at_buckling.iter().collect();
+                jump.sort_by_key(|p| before.is_none_or(|q| q.branch != p.branch));
+                let at = points.partition_point(|&(t, _)| t < b.turns);
+                points.splice(at..at, jump.iter().map(|p| (b.turns, value(p))));
+            }
+            Series { name: family_label(&l.file.family.key, r.value), points, dashed: false }
+        })
+        .collect();
+    Chart {
+        title: format!(
+            "{}: {what} vs turns, one curve per {} ({})",
+            l.name,
+            l.file.family.key,
+            construction_name(&l.file)
+        ),
+        x_label: "added turns ΔLk".into(),
+        y_label: y_label.into(),
+        series,
+        ..Chart::default()
+    }
+}
+
+/// `curve` on a scene with a `[family]`: one curve per member, one table each (NAME_KEY_VALUE.csv), and the
+/// members' stable curves together on NAME.svg and NAME_torque.svg.
+fn family_cmd(args: &CurveArgs, l: &Loaded) -> Result<(), Failure> {
+    let leaf = l.file.family.key.rsplit('.').next().unwrap_or_default();
+    let t0 = Instant::now();
+    let n = l.turns.len();
+    let mut progress = Progress::new(n * l.members.len());
+    let mut runs = Vec::new();
+    for (i, (value, file, scene)) in l.members.iter().enumerate() {
+        let t = Instant::now();
+        let curve = compute(scene, &l.turns, &mut |done| progress.update(i * n + done));
+        let at_buckling = match &curve.buckling {
+            Some(b) => compute(scene, &[b.turns], &mut |_| {}).points,
+            None => Vec::new(),
+        };
+        runs.push(MemberRun {
+            value: *value,
+            file: file.clone(),
+            curve,
+            at_buckling,
+            csv_path: args.out.join(format!("{}_{leaf}_{value}.csv", l.name)),
+            seconds: t.elapsed().as_secs_f64(),
+        });
+    }
+    progress.finish();
+    let seconds = t0.elapsed().as_secs_f64();
+    let svg_path = args.out.join(format!("{}.svg", l.name));
+    let torque_path = args.out.join(format!("{}_torque.svg", l.name));
+    let mut contents: Vec<(&PathBuf, String)> =
+        runs.iter().map(|r| (&r.csv_path, csv_table(&l.name, &r.file, n, &r.curve, r.seconds))).collect();
+    contents.push((
+        &svg_path,
+        family_chart(l, &runs, "extension", "extension (nm)", |p| p.extension_nm).to_svg(760.0, 460.0),
+    ));
+    contents.push((
+        &torque_path,
+        family_chart(l, &runs, "torque", "torque (pN·nm)", |p| p.torque_pn_nm).to_svg(760.0, 460.0),
+    ));
+    write_all(&contents)?;
     if args.json {
-        let count = |br: Branch| curve.points.iter().filter(|p| p.branch == br).count();
+        let members: Vec<serde_json::Value> = runs
+            .iter()
+            .map(|r| {
+                let mut m = curve_fields(&r.curve, n);
+                m.insert("value".into(), json!(r.value));
+                m.insert("seconds".into(), json!(r.seconds));
+                m.insert("csv".into(), json!(r.csv_path.to_string_lossy()));
+                serde_json::Value::Object(m)
+            })
+            .collect();
         let out = json!({
             "scene": l.name,
             "version": VERSION,
-            "buckling_turns": b.map(|b| b.turns),
-            "buckling_kind": b.map(|b| kind_name(b.kind)),
-            "extension_jump_nm": b.map(|b| b.extension_jump_nm),
-            "torque_jump_pn_nm": b.map(|b| b.torque_jump_pn_nm),
-            "torque_plateau_pn_nm": b.map(|b| b.torque_plateau_pn_nm),
-            "slope_nm_per_turn": b.map(|b| b.slope_nm_per_turn),
-            "radius_nm": b.and_then(|b| b.radius_nm),
-            "pitch_angle_deg": b.and_then(|b| b.pitch_angle_deg),
-            "turn_values": l.turns.len(),
-            "points": curve.points.len(),
-            "straight_points": count(Branch::Straight),
-            "plectoneme_points": count(Branch::Plectoneme),
-            "straight_range": curve.straight_range.map(|(a, b)| [a, b]),
-            "plectoneme_range": curve.plectoneme_range.map(|(a, b)| [a, b]),
-            "straight_metastable": curve.straight_metastable.map(|(a, b)| [a, b]),
-            "plectoneme_metastable": curve.plectoneme_metastable.map(|(a, b)| [a, b]),
-            "failed_points": curve.failed.len(),
-            "failed": curve.failed.iter().map(|f| json!({
-                "turns": f.turns, "branch": f.branch.name(), "reason": f.reason
-            })).collect::<Vec<_>>(),
-            "notes": curve.notes,
+            "family_key": l.file.family.key,
+            "members": members,
             "seconds": seconds,
-            "csv": csv_path.to_string_lossy(),
             "svg": svg_path.to_string_lossy(),
             "torque_svg": torque_path.to_string_lossy(),
         });
         println!("{out}");
+    } else {
+        println!("plectoneme {VERSION} — scene `{}` ({})", l.name, l.origin);
+        println!("{}", describe_scene(l));
+        let s = &l.file.sweep;
+        println!("sweep       {} to {} turns, step {} ({n} values)", s.turns_from, s.turns_to, s.turns_step);
+        let values: Vec<String> = runs.iter().map(|r| r.value.to_string()).collect();
+        println!(
+            "family      {} = {} (each overrides the value above)",
+            l.file.family.key,
+            values.join(", ")
+        );
+        for r in &runs {
+            let b = match &r.curve.buckling {
+                Some(b) => format!(
+                    "buckling at {:.4} turns, extension jump {:.2} nm, slope {:.2} nm/turn, torque plateau {:.3} pN·nm",
+                    b.turns, b.extension_jump_nm, b.slope_nm_per_turn, b.torque_plateau_pn_nm
+                ),
+                None => "no buckling in the sweep".into(),
+            };
+            println!("  {}: {b}; {} failed", family_label(&l.file.family.key, r.value), r.curve.failed.len());
+            for note in &r.curve.notes {
+                println!("    note: {}", one_line(note));
+            }
+        }
+        println!("time        {seconds:.3} s");
+        for r in &runs {
+            println!("wrote table {}", r.csv_path.display());
+        }
+        println!("wrote plot {}", svg_path.display());
+        println!("wrote plot {}", torque_path.display());
+    }
+    let failed: Vec<String> = runs
+        .iter()
+        .filter(|r| !r.curve.failed.is_empty())
+        .map(|r| {
+            let label = family_label(&l.file.family.key, r.value);
+            format!("{label}: {}", failure_message(&r.curve.failed, Some(&r.csv_path)))
+        })
+        .collect();
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(Failure::Run(failed.join("\n")))
+    }
+}
+
+fn curve_cmd(args: &CurveArgs) -> Result<(), Failure> {
+    let l = load(&args.scene)?;
+    prepare_out(&args.out)?;
+    if !l.members.is_empty() {
+        return family_cmd(args, &l);
+    }
+    let t0 = Instant::now();
+    let mut progress = Progress::new(l.turns.len());
+    let curve = compute(&l.scene, &l.turns, &mut |done| progress.update(done));
+    progress.finish();
+    let seconds = t0.elapsed().as_secs_f64();
+    // both branches exactly at the buckling point, for its marker
+    let at_buckling = match &curve.buckling {
+        Some(b) => compute(&l.scene, &[b.turns], &mut |_| {}).points,
+        None => Vec::new(),
+    };
+    let csv_path = args.out.join(format!("{}.csv", l.name));
+    let svg_path = args.out.join(format!("{}.svg", l.name));
+    let torque_path = args.out.join(format!("{}_torque.svg", l.name));
+    let contents = [
+        (&csv_path, csv_table(&l.name, &l.file, l.turns.len(), &curve, seconds)),
+        (
+            &svg_path,
+            chart(&l, &curve, &at_buckling, "extension", "extension (nm)", |p| p.extension_nm)
+                .to_svg(760.0, 460.0),
+        ),
+        (
+            &torque_path,
+            chart(&l, &curve, &at_buckling, "torque", "torque (pN·nm)", |p| p.torque_pn_nm)
+                .to_svg(760.0, 460.0),
+        ),
+    ];
+    write_all(&contents)?;
+    let b = curve.buckling.as_ref();
+    if args.json {
+        let mut out = curve_fields(&curve, l.turns.len());
+        out.insert("scene".into(), json!(l.name));
+        out.insert("version".into(), json!(VERSION));
+        out.insert("seconds".into(), json!(seconds));
+        out.insert("csv".into(), json!(csv_path.to_string_lossy()));
+        out.insert("svg".into(), json!(svg_path.to_string_lossy()));
+        out.insert("torque_svg".into(), json!(torque_path.to_string_lossy()));
+        println!("{}", serde_json::Value::Object(out));
     } else {
         println!("plectoneme {VERSION} — scene `{}` ({})", l.name, l.origin);
         println!("{}", describe_scene(&l));
@@ -606,6 +803,13 @@ fn solve_cmd(args: &SolveArgs) -> Result<(), Failure> {
         return Err(Failure::Input(format!("--turns = {} is invalid: valid range is finite", args.turns)));
     }
     let l = load(&args.scene)?;
+    if !l.members.is_empty() {
+        let key = &l.file.family.key;
+        return Err(Failure::Input(format!(
+            "`solve` computes one scene, and this one has a [family] over `{key}`: pick a member with \
+             `--set {key}=VALUE --set family.key=` (an empty family.key switches the family off)"
+        )));
+    }
     let t0 = Instant::now();
     let curve = compute(&l.scene, &[args.turns], &mut |_| {});
     let seconds = t0.elapsed().as_secs_f64();
@@ -692,17 +896,29 @@ fn scenes_cmd(name: Option<&str>) -> Result<(), Failure> {
             ))),
         },
         None => {
+            let width = scene::BUILTIN.iter().map(|(n, _)| n.len()).max().unwrap_or(0);
             for (n, text) in scene::BUILTIN {
                 // the first comment line describes the scene
                 let about = text.lines().next().and_then(|l| l.strip_prefix("# ")).unwrap_or("");
-                println!("{n:<8} {about}");
+                println!("{n:<width$} {about}");
             }
             Ok(())
         }
     }
 }
 
+/// Rust ignores SIGPIPE, so printing into a closed pipe (`plectoneme scenes fig4 | head -1`) would panic;
+/// the default action ends the process quietly, as other command-line tools do.
+fn restore_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: called once at the start of main, before any other thread exists; SIG_DFL is a valid action.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() -> ExitCode {
+    restore_sigpipe();
     let cli = Cli::parse();
     let result = match &cli.command {
         None => curve_cmd(&CurveArgs {

@@ -49,6 +49,8 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ("fig3", include_str!("../scenes/fig3.toml")),
     ("fig4", include_str!("../scenes/fig4.toml")),
     ("fig5a", include_str!("../scenes/fig5a.toml")),
+    ("fig4_forces", include_str!("../scenes/fig4_forces.toml")),
+    ("fig5a_lengths", include_str!("../scenes/fig5a_lengths.toml")),
 ];
 
 /// The TOML text of a built-in scene, by name.
@@ -61,13 +63,29 @@ pub const MAX_POINTS: usize = 100_000;
 
 /// Every key a scene file may have: (section, keys). The top-level section is `""`.
 pub const KEYS: &[(&str, &[&str])] = &[
-    ("", &["name", "dna", "conditions", "model", "sweep", "solver"]),
+    ("", &["name", "dna", "conditions", "model", "sweep", "solver", "family"]),
     ("dna", &["length_nm", "bend_modulus_pn_nm2", "twist_modulus_pn_nm2"]),
     ("conditions", &["force_pn", "salt_molar", "temperature_k"]),
     ("model", &["construction", "terms", "entropy_coefficient", "plectoneme_twist_nm"]),
     ("sweep", &["turns_from", "turns_to", "turns_step"]),
     ("solver", &["method", "tolerance", "max_iterations", "start"]),
+    ("family", &["key", "values"]),
 ];
+
+/// The keys a `[family]` may vary: the numeric physical keys of a scene.
+pub const FAMILY_KEYS: &[&str] = &[
+    "dna.length_nm",
+    "dna.bend_modulus_pn_nm2",
+    "dna.twist_modulus_pn_nm2",
+    "conditions.force_pn",
+    "conditions.salt_molar",
+    "conditions.temperature_k",
+    "model.entropy_coefficient",
+    "model.plectoneme_twist_nm",
+];
+
+/// At most this many members in a family.
+pub const MAX_FAMILY: usize = 20;
 
 /// Why a scene could not be read, parsed or built. Each variant names what is wrong and where.
 #[derive(Debug, Error)]
@@ -366,6 +384,20 @@ pub struct SceneFile {
     pub sweep: Sweep,
     /// The solver.
     pub solver: SolverSection,
+    /// A family of curves (one per value of one key); empty: one curve.
+    pub family: Family,
+}
+
+/// `[family]`: one curve per value of one numeric key (the rest of the scene fixed), all drawn on one plot,
+/// e.g. `key = "conditions.force_pn"`, `values = [1.0, 2.0, 3.0]` for the paper's Fig. 4 at three forces.
+/// An empty `key` (the default) switches the family off: the scene is one curve.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Family {
+    /// The dotted key varied, one of [`FAMILY_KEYS`]; it overrides the scene's own value of that key.
+    pub key: String,
+    /// Its values, 1 to [`MAX_FAMILY`] of them, each valid for the key.
+    pub values: Vec<f64>,
 }
 
 /// Check a scene name: 1–100 characters among letters, digits, `_`, `-`, `.`, not starting with `.` (it
@@ -455,7 +487,53 @@ impl SceneFile {
             .map_err(|e| SceneError::BadValue { key: dotted(e.field), source: e })?;
         scene.start = self.solver.start;
         let turns = self.sweep.turns()?;
+        for (_, member) in self.family_members()? {
+            member.build()?;
+        }
         Ok((scene, turns))
+    }
+
+    /// The members of the scene's `[family]`, as (value, scene file with that value and no family); empty
+    /// when there is no family (an empty `key`, whatever `values` holds). The key must be one of [`FAMILY_KEYS`] and there must be 1 to
+    /// [`MAX_FAMILY`] values; each member is validated by [`SceneFile::build`] like any scene.
+    pub fn family_members(&self) -> Result<Vec<(f64, SceneFile)>, SceneError> {
+        let f = &self.family;
+        if f.key.is_empty() {
+            return Ok(Vec::new());
+        }
+        if !FAMILY_KEYS.contains(&f.key.as_str()) {
+            return Err(SceneError::Invalid {
+                key: "family.key".into(),
+                value: format!("{:?}", f.key),
+                range: format!("must be one of {}", FAMILY_KEYS.join(", ")),
+            });
+        }
+        if f.values.is_empty() || f.values.len() > MAX_FAMILY {
+            return Err(SceneError::Invalid {
+                key: "family.values".into(),
+                value: format!("{} values", f.values.len()),
+                range: format!("must list 1 to {MAX_FAMILY} values"),
+            });
+        }
+        let base = SceneFile { family: Family::default(), ..self.clone() };
+        let toml::Value::Table(doc) = toml::Value::try_from(&base).expect("a scene file serializes") else {
+            unreachable!("a scene file serializes to a table")
+        };
+        f.values
+            .iter()
+            .map(|&v| {
+                let mut d = doc.clone();
+                let value = if v.is_finite() { format!("{v:?}") } else { toml_value(&toml::Value::Float(v)) };
+                apply_override(&mut d, &format!("{}={value}", f.key))?;
+                let member =
+                    SceneFile::deserialize(toml::Value::Table(d)).map_err(|e| SceneError::Invalid {
+                        key: "family.values".into(),
+                        value: value.clone(),
+                        range: e.message().replace('\n', " "),
+                    })?;
+                Ok((v, member))
+            })
+            .collect()
     }
 
     /// The scene as TOML, every key written out in the order of [`KEYS`] (what was computed, defaults

@@ -414,8 +414,22 @@ fn every_built_in_scene_runs() {
         let series = svg_series(&dir.read(&format!("out/{name}.svg")));
         assert!(series["straight"] > 0 && series["plectoneme"] > 0, "{name}: {series:?}");
     }
+    for (name, labels) in [
+        ("fig4_forces", ["F = 1 pN", "F = 2 pN", "F = 3 pN"]),
+        ("fig5a_lengths", ["L = 1000 nm", "L = 1250 nm", "L = 1430 nm"]),
+    ] {
+        let v = json(&dir.run(&["curve", name, "--json"]));
+        let members = v["members"].as_array().unwrap();
+        assert_eq!(members.len(), 3, "{name}: {v}");
+        for m in members {
+            assert_eq!(m["failed_points"], 0, "{name}: {m}");
+            num(m, "buckling_turns");
+        }
+        let series = svg_series(&dir.read(&format!("out/{name}.svg")));
+        assert_eq!(series.keys().collect::<Vec<_>>(), labels, "{name}");
+    }
     let list = ok(&dir.run(&["scenes"]));
-    assert_eq!(list.lines().count(), 5, "{list}");
+    assert_eq!(list.lines().count(), 7, "{list}");
     let fig2 = ok(&dir.run(&["scenes", "fig2"]));
     assert_eq!(fig2, plectoneme::scene::builtin("fig2").unwrap());
 }
@@ -500,4 +514,91 @@ fn solver_failures_exit_1_and_still_write_the_outputs() {
     }
     assert!(dir.0.join("out/default.svg").is_file());
     assert!(failed == 0 || stderr.contains("point(s) failed"), "{stderr}");
+}
+
+#[test]
+fn a_family_writes_one_table_per_member_and_one_plot_of_all() {
+    // fig4 at F = 1, 2, 3 pN as a family, set from the command line: each member's table is the single-scene
+    // run at that force (same rows), the plot has one stable curve per member with its jump drawn at the
+    // member's buckling point, and the buckling point moves to more turns at higher force (the straight rod
+    // stores more twist before the plectoneme wins).
+    let dir = TempDir::new("family");
+    let stdout = ok(&dir.run(&[
+        "curve",
+        "fig4",
+        "--set",
+        "family.key=conditions.force_pn",
+        "--set",
+        "family.values=[1.0, 2.0, 3.0]",
+    ]));
+    for expect in [
+        "family      conditions.force_pn = 1, 2, 3",
+        "F = 1 pN: buckling at",
+        "wrote table out/fig4_force_pn_2.csv",
+    ] {
+        assert!(stdout.contains(expect), "`{expect}` missing from\n{stdout}");
+    }
+    let mut buckling = Vec::new();
+    for f in ["1", "2", "3"] {
+        let (comments, rows) = parse_csv(&dir.read(&format!("out/fig4_force_pn_{f}.csv")));
+        assert!(comments.iter().any(|c| c == &format!("# force_pn = {f}.0")), "{f}: the member's scene");
+        let single = TempDir::new(&format!("family-single-{f}"));
+        ok(&single.run(&["curve", "fig4", "--set", &format!("conditions.force_pn={f}")]));
+        let (_, want) = parse_csv(&single.read("out/fig4.csv"));
+        assert_eq!(rows.len(), want.len());
+        for (a, b) in rows.iter().zip(&want) {
+            assert_eq!((a.turns, &a.state, &a.values, a.stable), (b.turns, &b.state, &b.values, b.stable));
+        }
+        let b = comments.iter().find_map(|c| c.strip_prefix("# buckling: ")).unwrap();
+        buckling.push(b.split(' ').next().unwrap().parse::<f64>().unwrap());
+    }
+    assert!(buckling[0] < buckling[1] && buckling[1] < buckling[2], "{buckling:?}");
+    for name in ["out/fig4.svg", "out/fig4_torque.svg"] {
+        let series = svg_series(&dir.read(name));
+        // 121 turn values, one stable state each, plus the two ends of the vertical jump
+        assert_eq!(series.values().collect::<Vec<_>>(), [&123, &123, &123], "{name}: {series:?}");
+    }
+    assert_eq!(
+        dir.listing(),
+        [
+            "out",
+            "out/fig4.svg",
+            "out/fig4_force_pn_1.csv",
+            "out/fig4_force_pn_2.csv",
+            "out/fig4_force_pn_3.csv",
+            "out/fig4_torque.svg"
+        ]
+    );
+    // a bad member value is bad input: exit 2, naming the key, nothing written
+    let bad = TempDir::new("family-bad");
+    let out = bad.run(&[
+        "curve",
+        "fig4",
+        "--set",
+        "family.key=conditions.force_pn",
+        "--set",
+        "family.values=[1.0, -1.0]",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("conditions.force_pn"), "{}", text(&out.stderr));
+    assert!(bad.listing().is_empty(), "{:?}", bad.listing());
+}
+
+#[test]
+#[cfg(unix)]
+fn output_into_a_closed_pipe_ends_quietly() {
+    // `plectoneme solve --turns 25 | head -0`: stdout is a pipe whose read end is closed before the process
+    // starts, so its first line meets a closed pipe (deterministically: no race with a reader); it must end
+    // without a panic (on unix it ends by SIGPIPE, as other command-line tools do)
+    use std::process::Stdio;
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let out = Command::new(env!("CARGO_BIN_EXE_plectoneme"))
+        .args(["solve", "--turns", "25"])
+        .stdout(Stdio::from(writer))
+        .stderr(Stdio::piped())
+        .output()
+        .unwrap();
+    let stderr = text(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
 }

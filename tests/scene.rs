@@ -5,7 +5,7 @@ use plectoneme::scene::{self, apply_override, load, parse, parse_document, Scene
 #[test]
 fn every_built_in_scene_parses_and_builds() {
     let names: Vec<&str> = scene::BUILTIN.iter().map(|(n, _)| *n).collect();
-    assert_eq!(names, ["default", "fig2", "fig3", "fig4", "fig5a"]);
+    assert_eq!(names, ["default", "fig2", "fig3", "fig4", "fig5a", "fig4_forces", "fig5a_lengths"]);
     for (name, text) in scene::BUILTIN {
         let file = parse(text).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(file.name.as_deref(), Some(*name), "the file's name is its built-in name");
@@ -41,6 +41,55 @@ fn the_default_scene_is_the_documented_one() {
     let fig4 = parse(scene::builtin("fig4").unwrap()).unwrap();
     assert_eq!((fig4.dna.length_nm, fig4.conditions.force_pn, fig4.sweep.turns_to), (1250.0, 2.0, 30.0));
     assert_eq!(parse(scene::builtin("fig2").unwrap()).unwrap().model.construction, Construction::Glued);
+    // the family scenes are fig4 at three forces and fig5a at three lengths: member by member the same scene
+    for (family, single, key, values) in [
+        ("fig4_forces", "fig4", "conditions.force_pn", vec![1.0, 2.0, 3.0]),
+        ("fig5a_lengths", "fig5a", "dna.length_nm", vec![1000.0, 1250.0, 1430.0]),
+    ] {
+        let fam = parse(scene::builtin(family).unwrap()).unwrap();
+        assert_eq!((fam.family.key.as_str(), &fam.family.values), (key, &values));
+        let members = fam.family_members().unwrap();
+        assert_eq!(members.iter().map(|m| m.0).collect::<Vec<_>>(), values);
+        for (v, m) in members {
+            let single = parse(scene::builtin(single).unwrap()).unwrap().to_toml();
+            let want = load(&single, &[format!("{key}={v:?}"), format!("name=\"{family}\"")]).unwrap();
+            assert_eq!(m, want, "{family} member {v}");
+        }
+    }
+}
+
+#[test]
+fn a_family_is_checked_like_the_scene_itself() {
+    let base = "name = \"f\"\n[family]\nkey = \"conditions.force_pn\"\n";
+    // a member's value out of range names the key and the value, before anything is computed
+    let err = parse(&format!("{base}values = [1.0, -2.0]\n")).unwrap().build().unwrap_err().to_string();
+    assert!(err.contains("conditions.force_pn") && err.contains("-2"), "{err}");
+    // an unknown or non-numeric key, no values, too many values
+    for (text, want) in [
+        ("name = \"f\"\n[family]\nkey = \"dna.lenght_nm\"\nvalues = [1.0]\n", "family.key"),
+        ("name = \"f\"\n[family]\nkey = \"model.construction\"\nvalues = [1.0]\n", "family.key"),
+        (base, "family.values"),
+    ] {
+        let err = parse(text).unwrap().build().unwrap_err().to_string();
+        assert!(err.contains(want), "{text}: {err}");
+    }
+    let many: Vec<String> = (1..=21).map(|i| format!("{i}.0")).collect();
+    let err =
+        parse(&format!("{base}values = [{}]\n", many.join(", "))).unwrap().build().unwrap_err().to_string();
+    assert!(err.contains("family.values") && err.contains("1 to 20"), "{err}");
+    // NaN is refused by the member's own check
+    let err = load(base, &["family.values=[nan]".into()]).unwrap().build().unwrap_err().to_string();
+    assert!(err.contains("conditions.force_pn"), "{err}");
+    // an empty key switches the family off, whatever the values
+    let off = parse("name = \"f\"\n[family]\nvalues = [1.0]\n").unwrap();
+    assert!(off.family_members().unwrap().is_empty() && off.build().is_ok());
+    // an unknown key inside [family] is reported with its line
+    match parse("[family]\nkey = \"dna.length_nm\"\nvalue = [1.0]\n") {
+        Err(SceneError::UnknownKey { key, line, .. }) => {
+            assert_eq!((key.as_str(), line), ("family.value", Some(3)))
+        }
+        other => panic!("{other:?}"),
+    }
 }
 
 #[test]
