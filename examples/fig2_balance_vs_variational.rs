@@ -115,7 +115,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     "min G", "—", "—", eq.state.turns, eq.state.plectoneme_length_nm, eq.state.torque_pn_nm,
                     eq.state.extension_nm, eq.free_energy_pn_nm
                 ),
-                Err(plectoneme::SolveError::Domain(_)) => {
+                Err(plectoneme::SolveError::Domain(e)) if e.range.contains("lowest at its edge") => {
                     let ls = loop_state(&scene_v)
                         .map(|ls| format!("; the plain end loop, b = {:.4}: G = {:.4}", ls.b, ls.free_energy_pn_nm))
                         .unwrap_or_default();

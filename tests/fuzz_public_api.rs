@@ -63,3 +63,30 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    // minimize_free_energy runs an SQP (≈ 1–15 ms a case): fewer cases, over the physical ranges where it can
+    // work (force 0.01–100 pN, length 10 nm–30 µm, Kt 30–10⁴ pN·nm², ΔLk −5…80) and over arbitrary values.
+    // Before the review fix, 34 of 125 such scenes never returned (an SVD of a NaN Jacobian).
+    #![proptest_config(common::proptest_config(300))]
+
+    #[test]
+    fn minimize_free_energy_returns_a_minimum_or_a_typed_error(
+        lf in -2.0f64..2.0, ll in 1.0f64..4.5, lkt in 1.5f64..4.0, dlk in -5.0f64..80.0,
+        f in any_f64(), l in any_f64(), d in any_f64()
+    ) {
+        use plectoneme::energy::Terms;
+        use plectoneme::solve::SqpOptions;
+        for (force, length, kt, turns) in [(10f64.powf(lf), 10f64.powf(ll), 10f64.powf(lkt), dlk), (f, l, 431.0, d)] {
+            let dna = Dna { length_nm: length, bend_modulus_pn_nm2: 205.0, twist_modulus_pn_nm2: kt };
+            if let Ok(scene) = GluedScene::new(dna, force, turns) {
+                if let Ok(eq) = plectoneme::minimize_free_energy(&scene, Terms::default(), SqpOptions::default()) {
+                    let v = [eq.free_energy_pn_nm, eq.state.b, eq.state.turns, eq.state.extension_nm,
+                        eq.kkt_residual, eq.link_torque_pn_nm, eq.pitch_angle_residual];
+                    prop_assert!(v.iter().all(|x| x.is_finite()), "{v:?} at F={force} L={length} Kt={kt} ΔLk={turns}");
+                    prop_assert!(eq.state.turns >= 0.0 && eq.kkt_residual <= 1e-9 && eq.reduced_hessian_min_eigenvalue > 0.0);
+                }
+            }
+        }
+    }
+}

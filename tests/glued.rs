@@ -283,13 +283,68 @@ fn loop_state_is_the_free_energy_minimum() {
         );
     }
     assert!(solve(&GluedScene::new(dna(1000.0), 1.0, 6.0).unwrap(), GluedMethod::Balance).is_err());
-    // Beyond the link the loop holds with a cut (b_loop ≥ 1.18; here b_loop = 1.42), G falls to the family's edge:
-    // a typed error naming ΔLk, not a reported minimum.
+    // Beyond the link the loop holds with a cut (b_loop ≥ 1.1885; here b_loop = 1.42), G falls to the family's
+    // edge: a typed error naming ΔLk and saying so, not a reported minimum.
     let scene = GluedScene::new(dna(1000.0), 1.0, 8.0).unwrap();
-    assert!(loop_state(&scene).unwrap().b > 1.18);
+    assert!(loop_state(&scene).unwrap().b > 1.19);
     match plectoneme::minimize_free_energy(&scene, Terms::default(), SqpOptions::default()) {
-        Err(plectoneme::SolveError::Domain(e)) => assert_eq!(e.argument, "delta_lk"),
+        Err(plectoneme::SolveError::Domain(e)) => {
+            assert_eq!(e.argument, "delta_lk");
+            assert!(e.range.contains("lowest at its edge"), "{e}");
+        }
         other => panic!("{other:?}"),
+    }
+    // Below the family's range (the loop holds the link with b = 0.019 < 0.02): no glued configuration at all
+    let scene = GluedScene::new(dna(5000.0), 1.0, 1.5).unwrap();
+    assert!(loop_state(&scene).unwrap().b < 0.02);
+    match plectoneme::minimize_free_energy(&scene, Terms::default(), SqpOptions::default()) {
+        Err(plectoneme::SolveError::Domain(e)) => assert!(e.range.contains("none on the grid"), "{e}"),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn free_energy_minimum_over_long_and_short_rods_and_up_to_the_fold() {
+    // The minimizer's reach: long rods (up to L = 10 µm, L̃ = 698, where the end loop's ℓ = ln(z3 − 1) is
+    // about −700 and the dual-number derivatives must be formed from ℓ), small links (b_loop down to 0.023, just
+    // above the family's lower bound), and links whose loop needs b up to 1.1796 (the fold is at 1.1885). Every
+    // case reaches the loop state (the independent 2-unknown Newton solve): G to 1e-9 relative and b to 1e-8 (as
+    // in `loop_state_is_the_free_energy_minimum`), and the torque G defines equals M3 to 1e-8 relative: the
+    // multiplier's relative error is about the scaled KKT residual over b (≤ 1e-11/0.02 = 5e-10 for b ≥ 0.02).
+    use plectoneme::energy::Terms;
+    use plectoneme::plectoneme::loop_state;
+    use plectoneme::solve::SqpOptions;
+    for (f, l, dlk) in [
+        (3.0, 3000.0, 3.0),
+        (20.0, 1000.0, 3.0),
+        (1.0, 5000.0, 4.0),
+        (1.0, 5000.0, 8.0),
+        (1.0, 10000.0, 50.0),
+        (3.0, 1000.0, 1.2),
+        (4.0, 1000.0, 1.3),
+        (1.0, 1000.0, 6.835),
+        (0.5, 1000.0, 5.0),
+        (2.0, 1000.0, 9.4),
+    ] {
+        let scene = GluedScene::new(dna(l), f, dlk).unwrap();
+        let ls = loop_state(&scene).unwrap();
+        let eq = plectoneme::minimize_free_energy(&scene, Terms::default(), SqpOptions::default())
+            .unwrap_or_else(|e| panic!("F = {f}, L = {l}, ΔLk = {dlk} (b_loop = {}): {e}", ls.b));
+        assert!(
+            (ls.free_energy_pn_nm / eq.free_energy_pn_nm - 1.0).abs() < 1e-9,
+            "F = {f}, L = {l}, ΔLk = {dlk}"
+        );
+        assert!((ls.b / eq.state.b - 1.0).abs() < 1e-8, "b {} vs {}", ls.b, eq.state.b);
+        println!(
+            "F = {f}, L = {l}, ΔLk = {dlk}: b = {:.6}, it {}, KKT {:.1e}, torque {:.2e}, m {:.1e}",
+            eq.state.b,
+            eq.iterations,
+            eq.kkt_residual,
+            eq.link_torque_pn_nm / eq.state.torque_pn_nm - 1.0,
+            eq.state.turns
+        );
+        assert!((eq.link_torque_pn_nm / eq.state.torque_pn_nm - 1.0).abs() < 1e-8);
+        assert!(eq.state.turns < 1e-12 && eq.reduced_hessian_min_eigenvalue > 0.0);
     }
 }
 
@@ -332,8 +387,9 @@ fn free_energy_falls_along_the_whole_glued_family() {
     // P(b) = 2πΔLk − bL̃/kt − 2πW(b) ≥ 0 (2π × the helices' writhe) and c = √(1 − b²/4),
     //     G(b) = 8c − L̃ + b²L̃/(2kt) + P·h,     dG/db = (h − b)(2/c − L̃/kt) + P·h′.
     // (i) h − b > 0 (the helix's Gibbs energy per length exceeds the straight rod's: Δ/F = (h − b)·sin2α/(2r))
-    //     and h′ < 0 on the whole range of the cut, so dG/db < 0 wherever L̃ > 2kt/c: G has no stationary point
-    //     with m > 0 and falls to m = 0 (or to the edge b → 1.1885 of the family).
+    //     and h′ < 0 on the whole range of the cut (b from 0.02 to 1.188, the fold is at 1.1885), so in the
+    //     long-rod limit dG/db < 0 wherever L̃ > 2kt/c: G has no stationary point with m > 0 there and falls to
+    //     m = 0 (or to the edge b → 1.1885 of the family).
     // (ii) the closed-form dG/db equals the exact derivative of the library's G (energy::Terms over
     //     GluedState) along the family, to 1e-12 relative (both are exact: what remains is round-off in sums of
     //     O(L̃) ≈ 160 terms, ~1e-14 observed).
@@ -341,8 +397,7 @@ fn free_energy_falls_along_the_whole_glued_family() {
     use plectoneme::energy::{GluedState, Terms};
     let (kt, mut worst_gap, mut worst_slope, mut worst_rel) =
         (431.0 / 205.0, f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
-    for i in 2..=118 {
-        let b = 0.01 * i as f64;
+    for b in (2..=118).map(|i| 0.01 * i as f64).chain([1.182, 1.184, 1.186, 1.188]) {
         let c = cut_along_family(b);
         let (s2, co) = ((c.alpha * 2.0).sin(), c.alpha.cos());
         let h = c.r * 2.0 / s2 * (co * co * co * co / (c.r * c.r * 2.0) + 1.0);

@@ -246,3 +246,47 @@ fn loop_fitted_to_a_length_has_that_length() {
     assert_eq!(EndLoop::with_length(F, KB, m3(1.3), 1e6).unwrap().form(), LoopForm::Homoclinic);
     assert_eq!(EndLoop::with_length(F, KB, m3(1.3), -1.0).unwrap_err().argument, "length_nm");
 }
+
+#[test]
+fn a_long_loop_from_ln_z3_minus_1_keeps_exact_derivatives() {
+    // For ℓ = ln(z3 − 1) below −354 the dual z3 − 1 = e^ℓ has derivative parts whose squares underflow while
+    // 1/(z3 − 1)² overflows: K(m) formed from it was NaN, even in its real part. Built from ℓ itself the loop's
+    // half length λK/β, with K = ln 4 − ½ln m1 + O(m1) and ln m1 = ℓ − ln(z3 − z1), has the closed-form
+    // derivatives ∂/∂ℓ = −λ/(2β) and ∂²/∂ℓ² = O(e^ℓ) = 0. Checked to 1e-13 relative (a few roundings of
+    // O(ℓ) ≈ 700 sized sums), with the value equal to the f64 loop built from z3 − 1 = e^ℓ.
+    use num_dual::{hessian, Dual2_64};
+    let (f, kb) = (1.0, 1.0);
+    for ell in [-300.0, -400.0, -600.0, -690.0] {
+        for b in [0.05, 0.7, 1.18, 1.9] {
+            let d = EndLoop::with_ln_z3_minus_1(
+                Dual2_64::from(f),
+                Dual2_64::from(kb),
+                Dual2_64::from(b),
+                Dual2_64::from_re(ell).derivative(),
+            )
+            .unwrap();
+            let h = d.half_length_nm().unwrap();
+            let plain = EndLoop::new(f, kb, b, f64::exp(ell)).unwrap();
+            let want = plain.half_length_nm().unwrap();
+            assert!((h.re / want - 1.0).abs() < 1e-13, "ℓ = {ell}, b = {b}: {} vs {want}", h.re);
+            let slope = -plain.lambda_nm() / (2.0 * plain.beta());
+            assert!((h.v1 / slope - 1.0).abs() < 1e-13, "ℓ = {ell}, b = {b}: ∂/∂ℓ {} vs {slope}", h.v1);
+            assert!(h.v2.abs() < 1e-13 * slope.abs(), "ℓ = {ell}, b = {b}: ∂²/∂ℓ² = {}", h.v2);
+            // and the full Hessian in (b, ℓ) of every loop-level quantity is finite
+            let (v, g, hh) = hessian(
+                |x| {
+                    let l = EndLoop::with_ln_z3_minus_1(x[0] * 0.0 + f, x[0] * 0.0 + kb, x[0], x[1])?;
+                    Ok::<_, plectoneme::DomainError>(
+                        l.half_length_nm().unwrap()
+                            + l.writhe()
+                            + l.extension_deficit_nm()
+                            + l.bending_energy_pn_nm(),
+                    )
+                },
+                &nalgebra::SVector::from([b, ell]),
+            )
+            .unwrap();
+            assert!(v.is_finite() && g.iter().chain(hh.iter()).all(|x| x.is_finite()), "ℓ = {ell}, b = {b}");
+        }
+    }
+}

@@ -443,12 +443,12 @@ fn a_sweep_of_negative_turns_finds_the_mirrored_transition() {
 fn the_coexistence_branch_ends_where_its_torque_meets_the_tails_limit_or_its_radius_the_hard_core() {
     // The plectoneme phase exists in a window of force and salt (docs/model.md §5, "Where the coexistence
     // construction has a plectoneme"). Its two edges have different causes, checked here from the boundary the
-    // solver itself finds (bisection on the phase's existence, not a tabulated value):
-    // * low salt / low force: the coexistence torque τ* rises to the tails' maximum torque τ_max (the helix stops
-    //   beating the tails before the straight state ends) — just inside the edge τ*/τ_max > 0.99;
-    // * high force: the helix radius falls onto the hard core r = 1 nm — just inside the edge r* < 1.05 nm.
-    // Bisection to 1e-6 relative in the parameter; the 1 % and 5 % margins are what the phase's first-order
-    // approach to the edge leaves at that distance (observed τ*/τ_max = 0.9996 and r* = 1.0009 nm).
+    // solver itself finds (bisection on the phase's existence to 1e-6 relative, not a tabulated value):
+    // * low salt: the minimum over τ of Δ(τ) = g_hel − g_tails touches 0 just below the tails' maximum torque
+    //   τ_max (Δ is flat there, its minimum near 0.9999·τ_max), so just inside the edge the plateau torque τ*
+    //   sits within ~√(distance) of it: observed τ*/τ_max = 0.9996, bound 0.99;
+    // * high force: the helix radius falls onto the hard core r = 1 nm, linearly in the distance to the edge:
+    //   observed r* − 1 nm = 4e-7 nm at 1e-6 relative, bound 1e-5 nm.
     let sc = |f: f64, c: f64| {
         ThermalScene::new(
             Dna { length_nm: 1430.0, bend_modulus_pn_nm2: 175.0, twist_modulus_pn_nm2: 411.0 },
@@ -480,7 +480,7 @@ fn the_coexistence_branch_ends_where_its_torque_meets_the_tails_limit_or_its_rad
     assert!(err.to_string().contains("maximum torque"), "{err}");
     // force edge at 0.14 M (between 3 pN and 100 pN, no branch)
     let (f, ph, err) = edge(3.0, 100.0, &|f| sc(f, 0.14));
-    println!("force edge at 0.14 M: {f:.4} pN, r* = {:.6} nm; outside: {err}", ph.radius_nm);
-    assert!(ph.radius_nm < 1.05 && f > 3.0 && f < 100.0);
+    println!("force edge at 0.14 M: {f:.4} pN, r* − 1 nm = {:.2e} nm; outside: {err}", ph.radius_nm - 1.0);
+    assert!(ph.radius_nm - 1.0 < 1e-5 && f > 3.0 && f < 100.0);
     assert!(err.to_string().contains("hard-core"), "{err}");
 }

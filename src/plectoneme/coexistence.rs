@@ -663,21 +663,37 @@ pub fn coexistence_phase(sc: &ThermalScene) -> Result<CoexistencePhase, SolveErr
     // (near τ_max it may collapse onto the hard core) and the helix wins
     let lo = 1e-6 * tmax;
     let mut hi = tmax * (1.0 - 1e-9);
-    let mut last_err = None;
+    let mut last_err: Option<(f64, SolveError)> = None;
     let mut dhi = None;
     for k in 0..40 {
         match delta(hi, None) {
-            Ok(d) if d.0 < 0.0 => {
-                dhi = Some(d);
+            Ok(mut d) => {
+                // coming down from torques where the helix has no interior minimum (it collapses onto the hard
+                // core), the largest torque where it has one lies between this step and the last: bisect to
+                // it (to 1e-12 relative), so that the edge of the branch is not the search grid's
+                if let Some((mut bad, _)) = last_err {
+                    for _ in 0..45 {
+                        let mid = 0.5 * (hi + bad);
+                        match delta(mid, Some((d.2, d.3))) {
+                            Ok(dm) => (hi, d) = (mid, dm),
+                            Err(_) => bad = mid,
+                        }
+                        if bad - hi <= 1e-12 * tmax {
+                            break;
+                        }
+                    }
+                }
+                if d.0 < 0.0 {
+                    dhi = Some(d);
+                }
                 break;
             }
-            Ok(_) => break,
-            Err(e) => last_err = Some(e),
+            Err(e) => last_err = Some((hi, e)),
         }
         hi = tmax * (1.0 - 1e-9) * (1.0 - 0.025 * (k + 1) as f64);
     }
     let Some(dhi) = dhi else {
-        if let Some(e) = last_err {
+        if let Some((_, e)) = last_err {
             return Err(e);
         }
         return Err(SolveError::Domain(DomainError::new(

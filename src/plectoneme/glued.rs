@@ -111,7 +111,7 @@ pub struct Cut<D> {
 impl<D: DualNum<f64> + Copy> Cut<D> {
     /// The cut of the loop (b, ℓ = ln(z3 − 1)) at s1 (all dimensionless).
     pub fn new(b: D, ell: D, s1: D) -> Result<Self, DomainError> {
-        let end_loop = EndLoop::new(D::one(), D::one(), b, ell.exp())?;
+        let end_loop = EndLoop::with_ln_z3_minus_1(D::one(), D::one(), b, ell)?;
         let p = end_loop.position(s1)?;
         let t = end_loop.tangent(s1)?;
         let r2 = p[0] * p[0] + p[2] * p[2];
@@ -275,11 +275,10 @@ pub struct GluedPlectoneme {
 /// Solve the glued plectoneme of `scene` with `method` (balance or variational): a start from the long-rod
 /// universal helix, then Newton on all five equations with an exact dual-number Jacobian.
 pub fn solve(scene: &GluedScene, method: GluedMethod) -> Result<GluedPlectoneme, SolveError> {
-    let (lt, kt) = (scene.l_tilde(), scene.kt());
+    let lt = scene.l_tilde();
     let (b, s1) = universal_helix(method)?;
     let c = Cut::new(b, -700.0, s1)?;
-    let tw = b * lt / (2.0 * PI * kt);
-    let m = (scene.delta_lk - tw - c.end_loop.writhe()) / (2.0 * c.alpha.sin());
+    let (m, l1, ell) = long_rod_configuration(scene, &c);
     if m.is_nan() || m <= 0.0 {
         return Err(SolveError::Domain(DomainError::new(
             "glued::solve",
@@ -288,7 +287,6 @@ pub fn solve(scene: &GluedScene, method: GluedMethod) -> Result<GluedPlectoneme,
             "above the link stored by twist and the end loop alone (no plectoneme turns otherwise)",
         )));
     }
-    let l1 = lt - 2.0 * c.helix_length(m);
     if l1.is_nan() || l1 <= 2.0 * s1 + 2.0 {
         return Err(SolveError::Domain(DomainError::new(
             "glued::solve",
@@ -297,9 +295,6 @@ pub fn solve(scene: &GluedScene, method: GluedMethod) -> Result<GluedPlectoneme,
             "long enough that the helices leave a loop: L1 = L − 2L2 > 2s1",
         )));
     }
-    // K ≈ ln(4/√m1) = βL̃1/2  ⇒  m1 ≈ 16 e^{−βL̃1}, z3 − 1 = m1(z3 − z1) ≈ m1(1 − z1)
-    let beta = c.end_loop.beta();
-    let ell = (16.0 * (1.0 - c.end_loop.z1())).ln() - beta * l1;
     let y0 = SVector::from([b, ell / ELL_SCALE, s1, m, l1 / lt]);
     // outside the glued branch the long-rod start itself is not a valid configuration (a non-finite residual):
     // that is a branch that does not exist here, not a solver failure
@@ -315,6 +310,19 @@ pub fn solve(scene: &GluedScene, method: GluedMethod) -> Result<GluedPlectoneme,
     }
     let rep = newton(f, y0, 1e-13, 60)?;
     report(scene, method, &rep.x, rep.iterations)
+}
+
+/// The long-rod (homoclinic) configuration of the glued family at the cut `c` (b, s1): the turns m from the
+/// link, the loop length L̃1 from the length, and ℓ = ln(z3 − 1) from the loop ends, K ≈ ln(4/√m1) = βL̃1/2
+/// (so m1 ≈ 16e^{−βL̃1} and z3 − 1 = m1(z3 − z1) ≈ m1(1 − z1)). It is a glued configuration where m > 0,
+/// L̃1 > 2s1 + 2 (a loop is left beyond the cuts) and ℓ < −1; the callers check.
+fn long_rod_configuration(scene: &GluedScene, c: &Cut<f64>) -> (f64, f64, f64) {
+    let (lt, kt) = (scene.l_tilde(), scene.kt());
+    let b = c.end_loop.b();
+    let m = (scene.delta_lk - b * lt / (2.0 * PI * kt) - c.end_loop.writhe()) / (2.0 * c.alpha.sin());
+    let l1 = lt - 2.0 * c.helix_length(m);
+    let ell = (16.0 * (1.0 - c.end_loop.z1())).ln() - c.end_loop.beta() * l1;
+    (m, l1, ell)
 }
 
 /// The solution in physical units from the unknowns y = (b, ℓ/100, s1, m, L1/L) (m itself, not μ).
@@ -483,87 +491,97 @@ impl crate::solve::ConstrainedProblem<5, 4> for GluedEnergy<'_> {
         Ok((g, constraints(self.scene, &st.cut, st.turns, st.loop_length)?))
     }
     fn bounds(&self) -> (SVector<f64, 5>, SVector<f64, 5>) {
-        // b: the tangency point exists for b ≲ 1.18; s1 on the outer lobe; ℓ = ln(z3 − 1) ∈ (−700, −1)
-        (SVector::from([0.02, -7.0, 0.05, -10.0, 0.0]), SVector::from([B_MAX_CUT, -0.01, 12.0, 10.0, 1.5]))
+        // b: the tangency point exists for b < 1.1885; s1 on the outer lobe; ℓ = ln(z3 − 1) ∈ (−700, −1)
+        (
+            SVector::from([B_MIN_CUT, -7.0, 0.05, -10.0, 0.0]),
+            SVector::from([B_MAX_CUT, -0.01, 12.0, 10.0, 1.5]),
+        )
     }
 }
 
-/// Upper bound on b inside the glued family (the tangency point of eq 13 disappears at b ≈ 1.1885).
-const B_MAX_CUT: f64 = 1.18;
+/// Upper bound on b inside the glued family: the tangency point of eq 13 (the cut) disappears at the fold
+/// b ≈ 1.1885.
+const B_MAX_CUT: f64 = 1.188;
+/// Lower bound on b inside the glued family (below it the loop is nearly planar and the cut's helix degenerates).
+const B_MIN_CUT: f64 = 0.02;
 
-/// A start on the glued family from the long-rod (homoclinic) closed forms, independent of either closure:
-/// for b on a grid of (0.02, 1.18) (step 0.05, or 0.01 when that finds fewer than three points) the cut gives
-/// s1, r, α; the link gives m and the length gives L̃1; the feasible b (m > 0 and L̃1 > 2s1 + 2) are an
-/// interval, and the start is its midpoint, with ℓ from K ≈ ln(4/√m1) = βL̃1/2. No feasible b is a typed
-/// error naming ΔLk.
-fn family_start(scene: &GluedScene) -> Result<SVector<f64, 5>, SolveError> {
-    let (lt, kt) = (scene.l_tilde(), scene.kt());
-    let point = |b: f64| -> Option<SVector<f64, 5>> {
+/// Where the SQP on the glued family starts, and what G on a grid of the family says.
+struct FamilyStart {
+    /// The start: the feasible grid point of lowest G.
+    y0: SVector<f64, 5>,
+    /// The lowest G of the grid is at its top point b = 1.18, with m > 0: G falls towards the family's edge.
+    lowest_at_edge: bool,
+}
+
+/// A start on the glued family from the long-rod (homoclinic) closed forms, independent of either closure: at
+/// each b of a grid of (0.02, 1.188) (step 0.05 with the top point 1.18, or 0.0225, 0.025, 0.0275 and step
+/// 0.01 when that finds fewer than three feasible points) the cut gives s1, r, α and [`long_rod_configuration`] gives m, L̃1 and ℓ; of the
+/// feasible points (m > 0, L̃1 > 2s1 + 2, ℓ < −1) the start is the one of lowest G (`problem`'s objective, the
+/// same G the SQP minimizes). No feasible b is a typed error naming ΔLk.
+fn family_start(problem: &GluedEnergy) -> Result<FamilyStart, SolveError> {
+    let scene = problem.scene;
+    let top = 1.18;
+    let point = |b: f64| -> Option<(SVector<f64, 5>, f64)> {
         let s1 = first_tangency_root(b, -700.0).ok()?;
         let c = Cut::new(b, -700.0, s1).ok()?;
-        let m = (scene.delta_lk - b * lt / (2.0 * PI * kt) - c.end_loop.writhe()) / (2.0 * c.alpha.sin());
-        let l1 = lt - 2.0 * c.helix_length(m);
-        let ell = (16.0 * (1.0 - c.end_loop.z1())).ln() - c.end_loop.beta() * l1;
-        (m > 0.0 && l1 > 2.0 * s1 + 2.0 && ell.is_finite() && ell < -1.0)
-            .then(|| SVector::from([b, ell / ELL_SCALE, s1, m.sqrt(), l1 / lt]))
+        let (m, l1, ell) = long_rod_configuration(scene, &c);
+        let y = SVector::from([b, ell / ELL_SCALE, s1, m.sqrt(), l1 / scene.l_tilde()]);
+        let g = crate::solve::ConstrainedProblem::objective(problem, &y).ok()?;
+        (m > 0.0 && l1 > 2.0 * s1 + 2.0 && ell < -1.0 && g.is_finite()).then_some((y, g))
     };
-    // a coarse grid first (23 cuts); the fine one (116) only when the feasible interval is narrower than it
-    let grid = |step: f64, n: usize| -> Vec<f64> {
-        (1..=n).map(|i| step * i as f64).filter(|&b| b >= 0.02 && point(b).is_some()).collect()
+    let grid = |bs: &mut dyn Iterator<Item = f64>| -> Vec<(SVector<f64, 5>, f64)> {
+        bs.filter(|&b| b > B_MIN_CUT && b < B_MAX_CUT).filter_map(point).collect()
     };
-    let mut feasible = grid(0.05, 23);
+    let mut feasible = grid(&mut (1..=23).map(|i| 0.05 * i as f64).chain([top]));
     if feasible.len() < 3 {
-        feasible = grid(0.01, 117);
+        feasible = grid(&mut [0.0225, 0.025, 0.0275].into_iter().chain((3..=118).map(|i| 0.01 * i as f64)));
     }
-    match (feasible.first(), feasible.last()) {
-        (Some(&lo), Some(&hi)) => {
-            // the grid's feasible points nearest the midpoint (the set is an interval up to grid resolution)
-            let mid = 0.5 * (lo + hi);
-            let b = feasible.iter().copied().min_by(|a, c| (a - mid).abs().total_cmp(&(c - mid).abs()));
-            b.and_then(point).ok_or_else(|| SolveError::Internal("glued family start vanished".into()))
-        }
-        _ => Err(SolveError::Domain(DomainError::new(
+    let Some(best) = feasible.iter().min_by(|a, b| a.1.total_cmp(&b.1)) else {
+        return Err(SolveError::Domain(DomainError::new(
             "minimize_free_energy",
             "delta_lk",
             scene.delta_lk,
-            "a link some glued configuration holds at this length and force: for some b < 1.18, more than \
-             twist and loop writhe (m > 0 turns) with a loop left (L1 > 2s1)",
-        ))),
-    }
+            "a link some glued configuration holds at this length and force: none on the grid of b in \
+             (0.02, 1.18) has more link than twist and loop writhe (m > 0 turns) with a loop left beyond the \
+             cuts (L1 > 2s1 + 2λ)",
+        )));
+    };
+    Ok(FamilyStart { y0: best.0, lowest_at_edge: (best.0[0] - top).abs() < 1e-12 })
 }
 
 /// Minimize the zero-temperature free energy G (the sum of `terms`) over the glued family at the scene's
 /// force and link, under the constraints (tangency eq 13, link, length, loop ends eq 18b), with argmin's
 /// executor running the exact-Hessian SQP of [`crate::solve::sqp`] from a start built from the long-rod
-/// closed forms (`family_start`: the midpoint of the family's feasible range of b, not either closure's solution).
+/// closed forms (`family_start`: the feasible point of lowest G on a grid of b, not either closure's solution).
 ///
-/// The result is what the free energy says, not what the paper assumes: on the glued family G decreases
-/// towards m = 0, so the minimum is the end loop without plectoneme (m → 0), and neither eq 17 nor eq 25 holds
-/// there (both residuals are reported). See `docs/glued_plectoneme_derivation.md` §5.
+/// The result is what the free energy says, not what the paper assumes: for long rods (L̃ > 2kt/c, the
+/// long-rod limit) G decreases along the family towards larger b, so the minimum is the end loop without
+/// plectoneme (m → 0) where the loop holds the link with a cut, and neither eq 17 nor eq 25 holds there (both
+/// residuals are reported); where it does not, G falls to the family's edge and the result is a typed error.
+/// See `docs/model.md` §3 and `docs/glued_plectoneme_derivation.md` §5.
 pub fn minimize_free_energy(
     scene: &GluedScene,
     terms: crate::energy::Terms,
     options: crate::solve::SqpOptions,
 ) -> Result<Equilibrium, SolveError> {
-    let y0 = family_start(scene)?;
     let lam = scene.lambda_nm();
     let lt = scene.l_tilde();
     let problem = GluedEnergy { scene, terms };
-    let rep = match crate::solve::minimize(&problem, y0, options) {
+    let start = family_start(&problem)?;
+    let rep = match crate::solve::minimize(&problem, start.y0, options) {
         Ok(rep) => rep,
-        // G falls monotonically towards larger b along the family (docs/model.md §3); when the link is more
-        // than the plectoneme-free loop can hold with a cut (b_loop ≥ the bound), the infimum is the family's
-        // edge, not a minimum: say so rather than report a bare non-convergence
-        Err(SolveError::NotConverged { .. }) | Err(SolveError::Internal(_))
-            if loop_state(scene).map_or(true, |ls| ls.b >= B_MAX_CUT) =>
-        {
+        // where G on the family's grid is lowest at its top point (m > 0 there), the solver's failure is G
+        // falling to the family's edge (the cut's fold), which has no minimum inside the family: say so
+        // rather than report a bare non-convergence (docs/model.md §3)
+        Err(SolveError::NotConverged { .. } | SolveError::Internal(_)) if start.lowest_at_edge => {
             return Err(SolveError::Domain(DomainError::new(
                 "minimize_free_energy",
                 "delta_lk",
                 scene.delta_lk,
-                "a link the plectoneme-free end loop holds with b below the cut's limit 1.18: beyond it G \
-                 falls to the glued family's edge (b → 1.18, where the tangency point disappears) and has \
-                 no minimum inside the family",
+                "a link with a free-energy minimum inside the glued family: here G on the family is lowest at \
+                 its edge b = 1.18 with m > 0 turns and falls towards the cut's fold (b ≈ 1.1885, where the \
+                 tangency point disappears), so the family has no minimum (the plain end loop would need a \
+                 larger b)",
             )))
         }
         Err(e) => return Err(e),
@@ -632,7 +650,7 @@ pub fn loop_state(scene: &GluedScene) -> Result<LoopState, SolveError> {
     }
     let f = |y: SVector<DualSVec64<2>, 2>| -> Result<SVector<DualSVec64<2>, 2>, SolveError> {
         let one = DualSVec64::<2>::from_re(1.0);
-        let lp = EndLoop::new(one, one, y[0], (y[1] * ELL_SCALE).exp())?;
+        let lp = EndLoop::with_ln_z3_minus_1(one, one, y[0], y[1] * ELL_SCALE)?;
         let half = lp.half_length_nm().ok_or_else(|| SolveError::Internal("z3 − 1 underflowed".into()))?;
         let link = y[0] * (lt / (2.0 * PI * kt)) + lp.writhe() - scene.delta_lk;
         Ok(SVector::from([link, half * (2.0 / lt) - 1.0]))
@@ -643,7 +661,7 @@ pub fn loop_state(scene: &GluedScene) -> Result<LoopState, SolveError> {
     let ell0 = (16.0 * 2.0 * c0 * c0).ln() - c0 * lt;
     let rep = newton(f, SVector::from([b0, ell0 / ELL_SCALE]), 1e-13, 80)?;
     let (b, ell) = (rep.x[0], rep.x[1] * ELL_SCALE);
-    let lp = EndLoop::new(1.0, 1.0, b, ell.exp())?;
+    let lp = EndLoop::with_ln_z3_minus_1(1.0, 1.0, b, ell)?;
     let lam = scene.lambda_nm();
     let deficit = lp.extension_deficit_nm();
     let g = lp.bending_energy_pn_nm() + b * b * lt / (2.0 * kt) - (lt - deficit);
@@ -715,7 +733,7 @@ pub fn slope_nm_per_turn(scene: &GluedScene, p: &GluedPlectoneme) -> Result<f64,
         .ok_or_else(|| SolveError::Internal("singular Jacobian in the glued slope".into()))?;
     let (_, dz) = num_dual::gradient(
         |v: SVector<_, 5>| -> Result<_, SolveError> {
-            let lp = EndLoop::new(v[0] * 0.0 + 1.0, v[0] * 0.0 + 1.0, v[0], (v[1] * ELL_SCALE).exp())?;
+            let lp = EndLoop::with_ln_z3_minus_1(v[0] * 0.0 + 1.0, v[0] * 0.0 + 1.0, v[0], v[1] * ELL_SCALE)?;
             Ok((v[4] * lt - lp.extension_deficit_nm()) * lam)
         },
         &y,

@@ -27,7 +27,7 @@
 //! All lengths are in nm, forces in pN, moments in pN·nm; every function is generic over
 //! [`DualNum`](num_dual::DualNum), so derivatives with respect to s or to the parameters are exact.
 use crate::error::DomainError;
-use crate::special::elliptic::{e_comp, e_scd, k_comp, pi_comp, pi_scd};
+use crate::special::elliptic::{e_comp, e_scd, k_comp, k_comp_ln, pi_comp, pi_scd};
 use crate::special::jacobi::jacobi_unchecked;
 use nalgebra::Vector3;
 use num_dual::DualNum;
@@ -121,14 +121,36 @@ impl<D: DualNum<f64> + Copy> EndLoop<D> {
     /// z1 = b²/(1 + z3) − 1, which must lie in (−1, 1): 1e-6 ≤ |b| < √(2(1 + z3)) (|b| → 0 is the planar
     /// elastica, excluded; |b| → √(2(1+z3)) the straight rod). F and Kb in [1e-100, 1e100].
     pub fn new(force_pn: D, kb_pn_nm2: D, m3_pn_nm: D, z3_minus_1: D) -> Result<Self, DomainError> {
-        const F: &str = "EndLoop::new";
-        finite_pos(F, "force_pn", force_pn.re(), "[1e-100, 1e100] pN")?;
-        finite_pos(F, "kb_pn_nm2", kb_pn_nm2.re(), "[1e-100, 1e100] pN·nm²")?;
+        Self::new_with_ln("EndLoop::new", force_pn, kb_pn_nm2, m3_pn_nm, z3_minus_1, None)
+    }
+
+    /// The same loop from ℓ = ln(z3 − 1) ≤ ln 1e6 (−∞ < ℓ; below ln 1e-300 it is the homoclinic loop). Use it
+    /// for dual numbers in ℓ: K(m) is then formed from ℓ itself, so its derivatives stay exact for long rods
+    /// (z3 − 1 = e^ℓ below 1e-154, where squaring the derivative parts of z3 − 1 underflows).
+    pub fn with_ln_z3_minus_1(force_pn: D, kb_pn_nm2: D, m3_pn_nm: D, ell: D) -> Result<Self, DomainError> {
+        const F: &str = "EndLoop::with_ln_z3_minus_1";
+        if ell.re().is_nan() || ell.re() > MAX_Z3_MINUS_1.ln() {
+            return Err(DomainError::new(F, "ell", ell.re(), "ln(z3 − 1) ≤ ln 1e6 (not NaN)"));
+        }
+        Self::new_with_ln(F, force_pn, kb_pn_nm2, m3_pn_nm, ell.exp(), Some(ell))
+    }
+
+    fn new_with_ln(
+        f_name: &'static str,
+        force_pn: D,
+        kb_pn_nm2: D,
+        m3_pn_nm: D,
+        z3_minus_1: D,
+        ln_z3_minus_1: Option<D>,
+    ) -> Result<Self, DomainError> {
+        let f = f_name;
+        finite_pos(f, "force_pn", force_pn.re(), "[1e-100, 1e100] pN")?;
+        finite_pos(f, "kb_pn_nm2", kb_pn_nm2.re(), "[1e-100, 1e100] pN·nm²")?;
         if !(z3_minus_1.re() >= 0.0 && z3_minus_1.re() <= MAX_Z3_MINUS_1) {
-            return Err(DomainError::new(F, "z3_minus_1", z3_minus_1.re(), "[0, 1e6]"));
+            return Err(DomainError::new(f, "z3_minus_1", z3_minus_1.re(), "[0, 1e6]"));
         }
         if !m3_pn_nm.re().is_finite() {
-            return Err(DomainError::new(F, "m3_pn_nm", m3_pn_nm.re(), "finite"));
+            return Err(DomainError::new(f, "m3_pn_nm", m3_pn_nm.re(), "finite"));
         }
         let lambda = (kb_pn_nm2 / force_pn).sqrt();
         let b = m3_pn_nm * lambda / kb_pn_nm2;
@@ -137,14 +159,14 @@ impl<D: DualNum<f64> + Copy> EndLoop<D> {
         let one_minus_z1 = (two_z3 * 2.0 - b * b) / two_z3;
         if !(b.re().abs() >= MIN_B && one_plus_z1.re() > 0.0 && one_minus_z1.re() > 0.0) {
             return Err(DomainError::new(
-                F,
+                f,
                 "m3_pn_nm",
                 m3_pn_nm.re(),
                 "1e-6 ≤ |M3|·λ/Kb < √(2(1 + z3)) (a loop exists only below the straight-rod torque; the planar \
                  limit M3 → 0, where the apex tangent reverses, is excluded)",
             ));
         }
-        Ok(Self::build(force_pn, lambda, b, one_minus_z1, one_plus_z1, z3_minus_1))
+        Ok(Self::build(force_pn, lambda, b, one_minus_z1, one_plus_z1, z3_minus_1, ln_z3_minus_1))
     }
 
     /// The homoclinic (infinitely long) loop, z3 = 1: z1 = b²/2 − 1, requires 0 < |b| < 2.
@@ -176,10 +198,18 @@ impl<D: DualNum<f64> + Copy> EndLoop<D> {
         let lambda = (kb_pn_nm2 / force_pn).sqrt();
         let one_plus_z1 = -one_minus_z1 + 2.0;
         let b = (one_plus_z1 * (z3_minus_1 + 2.0)).sqrt();
-        Ok(Self::build(force_pn, lambda, b, one_minus_z1, one_plus_z1, z3_minus_1))
+        Ok(Self::build(force_pn, lambda, b, one_minus_z1, one_plus_z1, z3_minus_1, None))
     }
 
-    fn build(force: D, lambda: D, b: D, one_minus_z1: D, one_plus_z1: D, z3m1: D) -> Self {
+    fn build(
+        force: D,
+        lambda: D,
+        b: D,
+        one_minus_z1: D,
+        one_plus_z1: D,
+        z3m1: D,
+        ln_z3m1: Option<D>,
+    ) -> Self {
         // z3 − 1 below 1e-300 (subnormal m1) is the homoclinic loop: the finite-length correction is below every
         // representable scale, and subnormal parameters would underflow inside the Landen moduli.
         let z3m1 = if z3m1.re() < 1e-300 { D::zero() } else { z3m1 };
@@ -190,7 +220,10 @@ impl<D: DualNum<f64> + Copy> EndLoop<D> {
         let (k, form) = if m1.re() == 0.0 {
             (D::from(f64::INFINITY), LoopForm::Homoclinic)
         } else {
-            let k = k_comp(m1);
+            let k = match ln_z3m1 {
+                Some(l) => k_comp_ln(m1, l - z3_minus_z1.ln()),
+                None => k_comp(m1),
+            };
             // The loop-level finite-length corrections are O(m1·K) relative.
             let form =
                 if m1.re() * (1.0 + k.re()) < SWITCH { LoopForm::Homoclinic } else { LoopForm::Finite };

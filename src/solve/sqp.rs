@@ -103,6 +103,17 @@ fn local<P: ConstrainedProblem<N, M>, const N: usize, const M: usize>(
         },
         x,
     )?;
+    // a point whose derivatives are not finite (a model evaluated at the edge of its domain) is not a point the
+    // solver can work from: a typed error here, which the line search treats as a rejected trial (and never an
+    // SVD of NaN, which does not terminate)
+    let finite =
+        g0.is_finite() && g.iter().chain(c.iter()).chain(j.iter()).chain(h.iter()).all(|v| v.is_finite());
+    if !finite {
+        return Err(SolveError::Internal(format!(
+            "non-finite objective, constraint or derivative at x = {:?}",
+            x.as_slice()
+        )));
+    }
     Ok(Local { g0, g, c, j, h })
 }
 
@@ -273,16 +284,19 @@ impl<'a, P: ConstrainedProblem<N, M>, const N: usize, const M: usize>
             let xt = x + step * alpha;
             if let Some(phi) = merit(p, &xt, self.mu) {
                 if phi <= phi0 + 1e-4 * alpha * dphi.min(0.0) + 1e-14 * phi0.abs().max(1.0) {
-                    accepted = Some(xt);
-                    break;
+                    // multipliers: full step on λ, scaled by α; the trial needs finite derivatives too
+                    let lambda_t = self.lambda + (lambda_new - self.lambda) * alpha;
+                    if let Ok(l) = local(p, &xt, &lambda_t) {
+                        accepted = Some((xt, lambda_t, l));
+                        break;
+                    }
                 }
             }
             alpha *= 0.5;
         }
-        let xn = accepted.ok_or_else(|| SolveError::Internal("line search failed".into()))?;
-        // multipliers: full step on λ, scaled by α
-        self.lambda += (lambda_new - self.lambda) * alpha;
-        let locn = local(p, &xn, &self.lambda)?;
+        let (xn, lambda_n, locn) =
+            accepted.ok_or_else(|| SolveError::Internal("line search failed".into()))?;
+        self.lambda = lambda_n;
         let lag = locn.g + locn.j.transpose() * self.lambda;
         let kkt = lag.amax() / locn.g.amax().max(1.0);
         let cres = locn.c.amax();

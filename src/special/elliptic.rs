@@ -128,6 +128,18 @@ pub(crate) fn k_comp<D: DualNum<f64> + Copy>(m1: D) -> D {
     rf(D::zero(), m1, D::one())
 }
 
+/// K from the complementary parameter m1 and its logarithm ln m1 given separately (unchecked, m1 > 0): for
+/// m1 < 1e-3 the logarithmic series K = Σ (ln(4/√m1) − b_i)·a_i·m1^i with the given ln m1, so that a dual m1
+/// far below √(f64::MIN_POSITIVE) (the long rod's z3 − 1 = e^ℓ, ℓ < −354) keeps exact derivatives: forming
+/// ln m1 from m1 would square its derivative parts, which underflow, against 1/m1², which overflows.
+pub(crate) fn k_comp_ln<D: DualNum<f64> + Copy>(m1: D, ln_m1: D) -> D {
+    if m1.re() < LOG_EXPANSION_M1 {
+        let l = -ln_m1 * 0.5 + 4f64.ln();
+        return LOG_SERIES.iter().rev().fold(D::zero(), |acc, &(a, b)| acc * m1 + (l - b) * a);
+    }
+    k_comp(m1)
+}
+
 /// E from the complementary parameter, unchecked (m1 ≥ 0).
 pub(crate) fn e_comp<D: DualNum<f64> + Copy>(m1: D) -> D {
     if worth_lifting::<D, 1>() {
