@@ -365,6 +365,30 @@ fn straight_and_loop_states_exist_in_their_ranges() {
     assert!(loop_state(&GluedScene::new(d, 3.0, limit * 1.001).unwrap()).is_err());
     let s = loop_state(&GluedScene::new(d, 3.0, 10.0).unwrap()).unwrap();
     assert!(s.residual < 1e-12 && s.b > 0.0 && s.b < 2.0);
+    // A rod short against its twist stiffness (L̃ = 69.8 < 2kt = 100: Kt = 50 Kb): the loop's link
+    // b·L̃/(2π·kt) + W_loop(b) falls with b, from 1 to L̃/(π·kt) = 0.444, so the state exists below ΔLk = 1.
+    // Its b equals the root of that long-rod link equation (bisection here) up to the finite-length correction
+    // z3 − 1 ≈ 16(1 − z1)e^{−βL̃}: below round-off at b = 0.50 (β = 1.0; bound 1e-10), 1.3e-7 at b = 1.93
+    // (β = 0.27; bound 1e-6).
+    let stiff = Dna { length_nm: 1000.0, bend_modulus_pn_nm2: 205.0, twist_modulus_pn_nm2: 10250.0 };
+    let (lt, kt) = (1000.0 / 205.0f64.sqrt(), 50.0);
+    let link =
+        |b: f64| b * lt / (2.0 * std::f64::consts::PI * kt) + (0.5 * b).acos() * 2.0 / std::f64::consts::PI;
+    for (dlk, tol) in [(0.95, 1e-10), (0.6, 1e-6)] {
+        let (mut lo, mut hi) = (0.0, 2.0);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if link(mid) > dlk {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        let s = loop_state(&GluedScene::new(stiff, 1.0, dlk).unwrap()).unwrap();
+        assert!((s.b / lo - 1.0).abs() < tol, "ΔLk = {dlk}: b = {} vs {lo}", s.b);
+    }
+    assert!(loop_state(&GluedScene::new(stiff, 1.0, 1.01).unwrap()).is_err());
+    assert!(loop_state(&GluedScene::new(stiff, 1.0, 0.44).unwrap()).is_err());
 }
 
 /// The cut of the homoclinic loop at b as a function of b: a dual number in b carried through the tangency root

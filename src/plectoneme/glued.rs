@@ -635,17 +635,27 @@ pub struct LoopState {
 /// Solve the plectoneme-free end-loop state (the free-energy minimum of the glued family, see
 /// [`minimize_free_energy`]) by Newton on (b, ℓ/100) with an exact Jacobian, from the straight-rod torque.
 ///
-/// The state exists for 1 < ΔLk < L̃/(π·kt): the link rises from 1 (b → 0, a planar loop of writhe 1) to
-/// 2L̃/(2π·kt) (b → 2, where the loop shrinks away); outside that range a typed error says so.
+/// The link of the state, b·L̃/(2π·kt) + W_loop(b), goes from 1 (b → 0, a planar loop of writhe 1) to
+/// L̃/(π·kt) (b → 2, where the loop shrinks away), with d(link)/db = L̃/(2π·kt) − 1/(πc), c = √(1 − b²/4): for
+/// L̃ > 2kt it rises to a maximum at c = 2kt/L̃ (just below b = 2 for DNA) and the state exists for
+/// 1 < ΔLk < that maximum; for L̃ ≤ 2kt it falls and the state exists for L̃/(π·kt) < ΔLk < 1. Outside, a
+/// typed error says so.
 pub fn loop_state(scene: &GluedScene) -> Result<LoopState, SolveError> {
     let (lt, kt) = (scene.l_tilde(), scene.kt());
-    let max = lt / (PI * kt);
-    if scene.delta_lk <= 1.0 || scene.delta_lk >= max {
+    let link = |b: f64| b * lt / (2.0 * PI * kt) + (2.0 / PI) * (0.5 * b).acos();
+    let (lo, hi) = if lt > 2.0 * kt {
+        let c = 2.0 * kt / lt;
+        (1.0, link(2.0 * (1.0 - c * c).sqrt()))
+    } else {
+        (lt / (PI * kt), 1.0)
+    };
+    if !(scene.delta_lk > lo && scene.delta_lk < hi) {
         return Err(SolveError::Domain(DomainError::new(
             "glued::loop_state",
             "delta_lk",
             scene.delta_lk,
-            "(1, L/(π·λ·Kt/Kb)): between the planar loop's writhe and the link at the buckling torque",
+            "between the planar loop's writhe 1 and the largest link b·L/(2π·λ·kt) + W_loop(b) of a loop \
+             (b < 2: below the buckling torque), or for L/λ ≤ 2kt between L/(π·λ·kt) and 1",
         )));
     }
     let f = |y: SVector<DualSVec64<2>, 2>| -> Result<SVector<DualSVec64<2>, 2>, SolveError> {
@@ -656,7 +666,20 @@ pub fn loop_state(scene: &GluedScene) -> Result<LoopState, SolveError> {
         Ok(SVector::from([link, half * (2.0 / lt) - 1.0]))
     };
     // start: twist carries ΔLk less a half-turn of loop writhe; ℓ from K ≈ ln(4/√m1) = βL̃/2
-    let b0 = ((scene.delta_lk - 0.5) * 2.0 * PI * kt / lt).clamp(0.05, 1.9);
+    // start: the long-rod link equation solved by bisection on its monotone branch (b < the maximum's b for
+    // L̃ > 2kt, where the link rises from 1; all of (0, 2) otherwise, where it falls)
+    let top = if lt > 2.0 * kt { 2.0 * (1.0 - (2.0 * kt / lt).powi(2)).sqrt() } else { 2.0 };
+    let rising = lt > 2.0 * kt;
+    let (mut blo, mut bhi) = (0.0, top);
+    for _ in 0..60 {
+        let mid = 0.5 * (blo + bhi);
+        if (link(mid) < scene.delta_lk) == rising {
+            blo = mid
+        } else {
+            bhi = mid
+        }
+    }
+    let b0 = (0.5 * (blo + bhi)).clamp(1e-3, 1.999);
     let c0 = (1.0 - b0 * b0 / 4.0).sqrt();
     let ell0 = (16.0 * 2.0 * c0 * c0).ln() - c0 * lt;
     let rep = newton(f, SVector::from([b0, ell0 / ELL_SCALE]), 1e-13, 80)?;
