@@ -450,3 +450,30 @@ fn free_energy_falls_along_the_whole_glued_family() {
     }
     println!("min (h − b) = {worst_gap:.4}, max h′ = {worst_slope:.4}, closed form vs G′ {worst_rel:.1e}");
 }
+
+#[test]
+fn a_rod_of_a_few_lambda_has_an_interior_minimum_that_still_fails_eq_25() {
+    // Outside the long-rod limit (L̃ = 4.68: F = 0.05 pN, L = 300 nm, ΔLk = 1.01) the closed-form argument that
+    // G falls along the family does not apply, and G has a constrained minimum with m > 0 (docs/model.md §3).
+    // Even there the paper's pitch-angle equation does not hold, and the torque G defines is not M3 (the
+    // glued state is not a Kirchhoff equilibrium). Bounds: m above 1e-5 (observed 4.2e-4), a positive reduced
+    // Hessian, KKT ≤ 1e-9; the eq 25 residual (observed 0.224) and the torque mismatch (10.08 vs 2.28 pN·nm)
+    // are O(1), bounded away from 0 by 0.1 and by a factor 2.
+    use plectoneme::energy::Terms;
+    use plectoneme::solve::SqpOptions;
+    let scene = GluedScene::new(dna(300.0), 0.05, 1.01).unwrap();
+    let eq = plectoneme::minimize_free_energy(&scene, Terms::default(), SqpOptions::default()).unwrap();
+    println!(
+        "m = {:e}, b = {}, KKT {:e}, λmin {}, eq 25 {}, dG/dΔLk/2π {} vs M3 {}",
+        eq.state.turns,
+        eq.state.b,
+        eq.kkt_residual,
+        eq.reduced_hessian_min_eigenvalue,
+        eq.pitch_angle_residual,
+        eq.link_torque_pn_nm,
+        eq.state.torque_pn_nm
+    );
+    assert!(eq.state.turns > 1e-5 && eq.kkt_residual <= 1e-9 && eq.reduced_hessian_min_eigenvalue > 0.0);
+    assert!(eq.pitch_angle_residual.abs() > 0.1);
+    assert!(eq.link_torque_pn_nm > 2.0 * eq.state.torque_pn_nm);
+}
