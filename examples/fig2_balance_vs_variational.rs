@@ -105,7 +105,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 eq.kkt_residual,
                 eq.iterations
             )?;
-            // and at the variational method's ΔLk, where the loop alone would need b ≥ 1.18 (or not):
+            // and at the variational method's ΔLk, where the loop alone would need b ≥ 1.1885 (or not):
             let dlk_v = delta_lk_for_fraction(f, l, GluedMethod::Variational, 0.4);
             let scene_v = GluedScene::new(dna, f, dlk_v)?;
             let g_v = pair[1].free_energy_pn_nm(&scene_v, Terms::default())?;
@@ -121,7 +121,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         .unwrap_or_default();
                     println!(
                         "{f:>5} {l:>6} {:>12} {dlk_v:>6.1}   no minimum inside the glued family: G falls to its edge \
-                         b → 1.18 (variational plectoneme: G = {g_v:.4} pN nm{ls})",
+                         b → 1.1885, the cut's fold (variational plectoneme: G = {g_v:.4} pN nm{ls})",
                         "min G"
                     )
                 }
@@ -147,7 +147,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     match first_tangency_root(b, -700.0).ok() {
         None => println!(
             "torque-prescribed reading M3 = √(2KbF) (b = √2): eq 13 has no root on the loop (the tangency point \
-             exists only for b ≲ 1.18), so no glued plectoneme exists at that torque"
+             exists only for b < 1.1885), so no glued plectoneme exists at that torque"
         ),
         Some(s1) => {
             let c = Cut::new(b, -700.0, s1)?;
@@ -161,7 +161,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!(
         "minimize_free_energy (rows \"min G\", at each method's ΔLk): on the glued family G falls monotonically \
          with b (dG/db = (h − b)(2/c − L̃/kt) + P·h′ < 0), to the plectoneme-free end loop (m → 0) where the loop \
-         holds the link with b < 1.18, else to the family's edge; neither eq 17 nor eq 25 holds at the minimum \
+         holds the link with b < 1.1885, else to the family's edge; neither eq 17 nor eq 25 holds at the minimum \
          (docs/model.md §3)"
     );
 

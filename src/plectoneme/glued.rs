@@ -191,7 +191,7 @@ fn constraints<D: DualNum<f64> + Copy>(
 
 /// First root of the tangency function (eq 13) on s > 0 for the loop (b, ℓ = ln(z3 − 1)) (the outer lobe:
 /// X² + Z² has a local maximum there), by a scan in steps of 0.02 up to s = 12 and bisection (60 halvings).
-/// No root (b ≳ 1.18) is an error.
+/// No root (b > 1.1885, the fold) is an error.
 pub fn first_tangency_root(b: f64, ell: f64) -> Result<f64, SolveError> {
     let t = |s: f64| Cut::new(b, ell, s).map(|c| c.tangency());
     let mut prev = (0.02, t(0.02)?);
