@@ -466,9 +466,13 @@ fn write_all(contents: &[(&PathBuf, String)]) -> Result<(), Failure> {
             }
         }
     }
-    for (tmp, path) in &tmps {
-        std::fs::rename(tmp, path)
-            .map_err(|e| Failure::Run(format!("cannot write `{}`: {e}", path.display())))?;
+    for (i, (tmp, path)) in tmps.iter().enumerate() {
+        if let Err(e) = std::fs::rename(tmp, path) {
+            for (t, _) in &tmps[i..] {
+                std::fs::remove_file(t).ok();
+            }
+            return Err(Failure::Run(format!("cannot write `{}`: {e}", path.display())));
+        }
     }
     Ok(())
 }
@@ -517,8 +521,10 @@ struct MemberRun {
     seconds: f64,
 }
 
-/// A family member's value as a label with its symbol and unit (`F = 2 pN`).
+/// A family member's value as a label with its symbol and unit (`F = 2 pN`), the value in the crate's compact
+/// form (plain for 1e-4 ≤ |v| < 1e6, scientific otherwise: 1e-300 is not 300 digits).
 fn family_label(key: &str, v: f64) -> String {
+    let v = plectoneme::error::show(v);
     match key {
         "dna.length_nm" => format!("L = {v} nm"),
         "dna.bend_modulus_pn_nm2" => format!("Kb = {v} pN·nm²"),
@@ -590,7 +596,7 @@ fn family_cmd(args: &CurveArgs, l: &Loaded) -> Result<(), Failure> {
             file: file.clone(),
             curve,
             at_buckling,
-            csv_path: args.out.join(format!("{}_{leaf}_{value}.csv", l.name)),
+            csv_path: args.out.join(format!("{}_{leaf}_{}.csv", l.name, plectoneme::error::show(*value))),
             seconds: t.elapsed().as_secs_f64(),
         });
     }
@@ -635,7 +641,7 @@ fn family_cmd(args: &CurveArgs, l: &Loaded) -> Result<(), Failure> {
         println!("{}", describe_scene(l));
         let s = &l.file.sweep;
         println!("sweep       {} to {} turns, step {} ({n} values)", s.turns_from, s.turns_to, s.turns_step);
-        let values: Vec<String> = runs.iter().map(|r| r.value.to_string()).collect();
+        let values: Vec<String> = runs.iter().map(|r| plectoneme::error::show(r.value)).collect();
         println!(
             "family      {} = {} (each overrides the value above)",
             l.file.family.key,

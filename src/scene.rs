@@ -487,8 +487,12 @@ impl SceneFile {
             .map_err(|e| SceneError::BadValue { key: dotted(e.field), source: e })?;
         scene.start = self.solver.start;
         let turns = self.sweep.turns()?;
-        for (_, member) in self.family_members()? {
-            member.build()?;
+        for (i, (v, member)) in self.family_members()?.into_iter().enumerate() {
+            member.build().map_err(|e| SceneError::Invalid {
+                key: format!("family.values[{i}]"),
+                value: crate::error::show(v),
+                range: format!("a valid `{}` ({e})", self.family.key),
+            })?;
         }
         Ok((scene, turns))
     }
@@ -514,6 +518,16 @@ impl SceneFile {
                 value: format!("{} values", f.values.len()),
                 range: format!("must list 1 to {MAX_FAMILY} values"),
             });
+        }
+        // each member names its output file by its value: equal values (0.0 and −0.0 included) would collide
+        for (i, v) in f.values.iter().enumerate() {
+            if f.values[..i].contains(v) {
+                return Err(SceneError::Invalid {
+                    key: format!("family.values[{i}]"),
+                    value: crate::error::show(*v),
+                    range: "must differ from every other value of the family".into(),
+                });
+            }
         }
         let base = SceneFile { family: Family::default(), ..self.clone() };
         let toml::Value::Table(doc) = toml::Value::try_from(&base).expect("a scene file serializes") else {

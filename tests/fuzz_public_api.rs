@@ -77,14 +77,24 @@ proptest! {
     ) {
         use plectoneme::energy::Terms;
         use plectoneme::solve::SqpOptions;
-        for (force, length, kt, turns) in [(10f64.powf(lf), 10f64.powf(ll), 10f64.powf(lkt), dlk), (f, l, 431.0, d)] {
+        for (physical, force, length, kt, turns) in
+            [(true, 10f64.powf(lf), 10f64.powf(ll), 10f64.powf(lkt), dlk), (false, f, l, 431.0, d)]
+        {
             let dna = Dna { length_nm: length, bend_modulus_pn_nm2: 205.0, twist_modulus_pn_nm2: kt };
             if let Ok(scene) = GluedScene::new(dna, force, turns) {
-                if let Ok(eq) = plectoneme::minimize_free_energy(&scene, Terms::default(), SqpOptions::default()) {
-                    let v = [eq.free_energy_pn_nm, eq.state.b, eq.state.turns, eq.state.extension_nm,
-                        eq.kkt_residual, eq.link_torque_pn_nm, eq.pitch_angle_residual];
-                    prop_assert!(v.iter().all(|x| x.is_finite()), "{v:?} at F={force} L={length} Kt={kt} ΔLk={turns}");
-                    prop_assert!(eq.state.turns >= 0.0 && eq.kkt_residual <= 1e-9 && eq.reduced_hessian_min_eigenvalue > 0.0);
+                match plectoneme::minimize_free_energy(&scene, Terms::default(), SqpOptions::default()) {
+                    Ok(eq) => {
+                        let v = [eq.free_energy_pn_nm, eq.state.b, eq.state.turns, eq.state.extension_nm,
+                            eq.kkt_residual, eq.link_torque_pn_nm, eq.pitch_angle_residual];
+                        prop_assert!(v.iter().all(|x| x.is_finite()), "{v:?} at F={force} L={length} Kt={kt} ΔLk={turns}");
+                        prop_assert!(eq.state.turns >= 0.0 && eq.kkt_residual <= 1e-9 && eq.reduced_hessian_min_eigenvalue > 0.0);
+                    }
+                    // over the physical ranges a failure is a branch that does not exist (Domain) or a solver that
+                    // says it did not converge, never an internal failure (a start outside the bounds, a NaN)
+                    Err(plectoneme::SolveError::Internal(m)) => {
+                        prop_assert!(!physical, "internal failure at F={force} L={length} Kt={kt} ΔLk={turns}: {m}")
+                    }
+                    Err(_) => {}
                 }
             }
         }

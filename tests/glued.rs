@@ -305,8 +305,8 @@ fn loop_state_is_the_free_energy_minimum() {
 
 #[test]
 fn free_energy_minimum_over_long_and_short_rods_and_up_to_the_fold() {
-    // The minimizer's reach: long rods (up to L = 10 µm, L̃ = 698, where the end loop's ℓ = ln(z3 − 1) is
-    // about −700 and the dual-number derivatives must be formed from ℓ), small links (b_loop down to 0.023, just
+    // The minimizer's reach: long rods (up to L = 100 µm, L̃ = 6984, where the end loop's ℓ = ln(z3 − 1) is
+    // about −7000: z3 − 1 = e^ℓ underflows, and the loop's length and derivatives must be formed from ℓ), small links (b_loop down to 0.023, just
     // above the family's lower bound), and links whose loop needs b up to 1.1796 (the fold is at 1.1885). Every
     // case reaches the loop state (the independent 2-unknown Newton solve): G to 1e-9 relative and b to 1e-8 (as
     // in `loop_state_is_the_free_energy_minimum`), and the torque G defines equals M3 to 1e-8 relative: the
@@ -320,6 +320,8 @@ fn free_energy_minimum_over_long_and_short_rods_and_up_to_the_fold() {
         (1.0, 5000.0, 4.0),
         (1.0, 5000.0, 8.0),
         (1.0, 10000.0, 50.0),
+        (1.0, 12000.0, 3.0),
+        (1.0, 100000.0, 30.0),
         (3.0, 1000.0, 1.2),
         (4.0, 1000.0, 1.3),
         (1.0, 1000.0, 6.835),

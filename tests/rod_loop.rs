@@ -289,4 +289,22 @@ fn a_long_loop_from_ln_z3_minus_1_keeps_exact_derivatives() {
             assert!(v.is_finite() && g.iter().chain(hh.iter()).all(|x| x.is_finite()), "ℓ = {ell}, b = {b}");
         }
     }
+    // Past ℓ ≈ −745 e^ℓ underflows to 0: the loop still has its finite length, λ/β·(ln 4 − ½(ℓ − ln(z3 − z1)))
+    // with z3 − z1 = 1 − z1 = 2 − b²/2 (closed form, to 1e-14 relative), and ∂/∂ℓ = −λ/(2β).
+    for ell in [-1000.0, -5000.0, -1e5] {
+        for b in [0.05, 1.18] {
+            let d = EndLoop::with_ln_z3_minus_1(
+                Dual2_64::from(f),
+                Dual2_64::from(kb),
+                Dual2_64::from(b),
+                Dual2_64::from_re(ell).derivative(),
+            )
+            .unwrap();
+            let h = d.half_length_nm().unwrap();
+            let beta = (1.0 - b * b / 4.0).sqrt();
+            let want = (4f64.ln() - 0.5 * (ell - (2.0 - b * b / 2.0f64).ln())) / beta;
+            assert!((h.re / want - 1.0).abs() < 1e-14, "ℓ = {ell}, b = {b}: {} vs {want}", h.re);
+            assert!((h.v1 * 2.0 * beta + 1.0).abs() < 1e-14 && h.v2 == 0.0, "ℓ = {ell}: {} {}", h.v1, h.v2);
+        }
+    }
 }

@@ -63,7 +63,17 @@ fn a_family_is_checked_like_the_scene_itself() {
     let base = "name = \"f\"\n[family]\nkey = \"conditions.force_pn\"\n";
     // a member's value out of range names the key and the value, before anything is computed
     let err = parse(&format!("{base}values = [1.0, -2.0]\n")).unwrap().build().unwrap_err().to_string();
-    assert!(err.contains("conditions.force_pn") && err.contains("-2"), "{err}");
+    assert!(
+        err.contains("family.values[1]") && err.contains("conditions.force_pn") && err.contains("-2"),
+        "{err}"
+    );
+    // equal values would write one file twice: refused (0.0 and −0.0 are equal)
+    for values in ["[1.0, 2.0, 1.0]", "[0.0, -0.0]"] {
+        let text =
+            format!("name = \"f\"\n[family]\nkey = \"model.entropy_coefficient\"\nvalues = {values}\n");
+        let err = parse(&text).unwrap().build().unwrap_err().to_string();
+        assert!(err.contains("must differ"), "{values}: {err}");
+    }
     // an unknown or non-numeric key, no values, too many values
     for (text, want) in [
         ("name = \"f\"\n[family]\nkey = \"dna.lenght_nm\"\nvalues = [1.0]\n", "family.key"),

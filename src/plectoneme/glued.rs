@@ -181,8 +181,7 @@ fn constraints<D: DualNum<f64> + Copy>(
             "glued",
             "loop_length",
             l1.re(),
-            "a loop short enough that z3 − 1 stays representable (L1/λ below about 1400): the glued \
-                 solution needs the finite loop",
+            "a finite loop (ℓ = ln(z3 − 1) finite): the glued solution needs the loop's ends",
         ))
     })?;
     let ends = (l1 * 0.5 - half) / lt;
@@ -491,9 +490,10 @@ impl crate::solve::ConstrainedProblem<5, 4> for GluedEnergy<'_> {
         Ok((g, constraints(self.scene, &st.cut, st.turns, st.loop_length)?))
     }
     fn bounds(&self) -> (SVector<f64, 5>, SVector<f64, 5>) {
-        // b: the tangency point exists for b < 1.1885; s1 on the outer lobe; ℓ = ln(z3 − 1) ∈ (−700, −1)
+        // b: the tangency point exists for b < 1.1885; s1 on the outer lobe; ℓ = ln(z3 − 1) ∈ (−1e5, −1) (the
+        // loop is built from ℓ, so its length λK/β, K = ln 4 − ½ ln m1, stays exact however long it is)
         (
-            SVector::from([B_MIN_CUT, -7.0, 0.05, -10.0, 0.0]),
+            SVector::from([B_MIN_CUT, -1e3, 0.05, -10.0, 0.0]),
             SVector::from([B_MAX_CUT, -0.01, 12.0, 10.0, 1.5]),
         )
     }
@@ -516,7 +516,7 @@ struct FamilyStart {
 /// A start on the glued family from the long-rod (homoclinic) closed forms, independent of either closure: at
 /// each b of a grid of (0.02, 1.188) (step 0.05 with the top point 1.18, or 0.0225, 0.025, 0.0275 and step
 /// 0.01 when that finds fewer than three feasible points) the cut gives s1, r, α and [`long_rod_configuration`] gives m, L̃1 and ℓ; of the
-/// feasible points (m > 0, L̃1 > 2s1 + 2, ℓ < −1) the start is the one of lowest G (`problem`'s objective, the
+/// feasible points (m > 0, L̃1 > 2s1 + 2, inside the problem's bounds) the start is the one of lowest G (`problem`'s objective, the
 /// same G the SQP minimizes). No feasible b is a typed error naming ΔLk.
 fn family_start(problem: &GluedEnergy) -> Result<FamilyStart, SolveError> {
     let scene = problem.scene;
@@ -527,7 +527,9 @@ fn family_start(problem: &GluedEnergy) -> Result<FamilyStart, SolveError> {
         let (m, l1, ell) = long_rod_configuration(scene, &c);
         let y = SVector::from([b, ell / ELL_SCALE, s1, m.sqrt(), l1 / scene.l_tilde()]);
         let g = crate::solve::ConstrainedProblem::objective(problem, &y).ok()?;
-        (m > 0.0 && l1 > 2.0 * s1 + 2.0 && ell < -1.0 && g.is_finite()).then_some((y, g))
+        let (lo, hi) = crate::solve::ConstrainedProblem::bounds(problem);
+        let inside = (0..5).all(|i| y[i] > lo[i] && y[i] < hi[i]);
+        (m > 0.0 && l1 > 2.0 * s1 + 2.0 && inside && g.is_finite()).then_some((y, g))
     };
     let grid = |bs: &mut dyn Iterator<Item = f64>| -> Vec<(SVector<f64, 5>, f64)> {
         bs.filter(|&b| b > B_MIN_CUT && b < B_MAX_CUT).filter_map(point).collect()
@@ -566,6 +568,15 @@ pub fn minimize_free_energy(
 ) -> Result<Equilibrium, SolveError> {
     let lam = scene.lambda_nm();
     let lt = scene.l_tilde();
+    if scene.delta_lk <= 0.0 {
+        return Err(SolveError::Domain(DomainError::new(
+            "minimize_free_energy",
+            "delta_lk",
+            scene.delta_lk,
+            "> 0: the glued family is built for positive link; for ΔLk < 0 solve −ΔLk (the mirror image has the \
+             same G, shape and extension, and the opposite torque and writhe)",
+        )));
+    }
     let problem = GluedEnergy { scene, terms };
     let start = family_start(&problem)?;
     let rep = match crate::solve::minimize(&problem, start.y0, options) {

@@ -218,7 +218,12 @@ impl<D: DualNum<f64> + Copy> EndLoop<D> {
         let m = one_minus_z1 / z3_minus_z1;
         let m1 = z3m1 / z3_minus_z1;
         let (k, form) = if m1.re() == 0.0 {
-            (D::from(f64::INFINITY), LoopForm::Homoclinic)
+            // homoclinic to round-off; a loop given by a finite ℓ = ln(z3 − 1) keeps its finite length
+            // L1/2 = λK/β, K = ln 4 − ½ ln m1 (the O(m1) terms are far below round-off)
+            match ln_z3m1.filter(|l| l.re().is_finite()) {
+                Some(l) => (k_comp_ln(m1, l - z3_minus_z1.ln()), LoopForm::Homoclinic),
+                None => (D::from(f64::INFINITY), LoopForm::Homoclinic),
+            }
         } else {
             let k = match ln_z3m1 {
                 Some(l) => k_comp_ln(m1, l - z3_minus_z1.ln()),
@@ -285,7 +290,7 @@ impl<D: DualNum<f64> + Copy> EndLoop<D> {
 
     /// Half the loop length, L1/2 = λK(m)/β in nm (`None` when z3 = 1 exactly: the loop is infinite).
     pub fn half_length_nm(&self) -> Option<D> {
-        (self.m1.re() > 0.0).then(|| self.lambda * self.k / self.beta)
+        self.k.re().is_finite().then(|| self.lambda * self.k / self.beta)
     }
 
     fn check_s(&self, s: D) -> Result<(), DomainError> {
@@ -297,7 +302,7 @@ impl<D: DualNum<f64> + Copy> EndLoop<D> {
         if (self.beta * s / self.lambda).re().abs() > 1e12 {
             return Err(DomainError::new("EndLoop", "s_nm", s.re(), "|s| ≤ 1e12·λ/β (and |s| ≤ L1/2)"));
         }
-        if self.m1.re() > 0.0 {
+        if self.k.re().is_finite() {
             let half = (self.lambda * self.k / self.beta).re();
             // one ulp of slack: s = ±L1/2 computed by the caller may round past the end.
             if s.re().abs() > half * (1.0 + 4.0 * f64::EPSILON) {
