@@ -256,16 +256,15 @@ fn a_long_loop_from_ln_z3_minus_1_keeps_exact_derivatives() {
     // O(ℓ) ≈ 700 sized sums), with the value equal to the f64 loop built from z3 − 1 = e^ℓ.
     use num_dual::{hessian, Dual2_64};
     let (f, kb) = (1.0, 1.0);
+    // the half length as a second-order dual in ℓ
+    let half_in_ell = |b: f64, ell: f64| {
+        let ell = Dual2_64::from_re(ell).derivative();
+        let d = EndLoop::with_ln_z3_minus_1(Dual2_64::from(f), Dual2_64::from(kb), Dual2_64::from(b), ell);
+        d.unwrap().half_length_nm().unwrap()
+    };
     for ell in [-300.0, -400.0, -600.0, -690.0] {
         for b in [0.05, 0.7, 1.18, 1.9] {
-            let d = EndLoop::with_ln_z3_minus_1(
-                Dual2_64::from(f),
-                Dual2_64::from(kb),
-                Dual2_64::from(b),
-                Dual2_64::from_re(ell).derivative(),
-            )
-            .unwrap();
-            let h = d.half_length_nm().unwrap();
+            let h = half_in_ell(b, ell);
             let plain = EndLoop::new(f, kb, b, f64::exp(ell)).unwrap();
             let want = plain.half_length_nm().unwrap();
             assert!((h.re / want - 1.0).abs() < 1e-13, "ℓ = {ell}, b = {b}: {} vs {want}", h.re);
@@ -293,14 +292,7 @@ fn a_long_loop_from_ln_z3_minus_1_keeps_exact_derivatives() {
     // with z3 − z1 = 1 − z1 = 2 − b²/2 (closed form, to 1e-14 relative), and ∂/∂ℓ = −λ/(2β).
     for ell in [-1000.0, -5000.0, -1e5] {
         for b in [0.05, 1.18] {
-            let d = EndLoop::with_ln_z3_minus_1(
-                Dual2_64::from(f),
-                Dual2_64::from(kb),
-                Dual2_64::from(b),
-                Dual2_64::from_re(ell).derivative(),
-            )
-            .unwrap();
-            let h = d.half_length_nm().unwrap();
+            let h = half_in_ell(b, ell);
             let beta = (1.0 - b * b / 4.0).sqrt();
             let want = (4f64.ln() - 0.5 * (ell - (2.0 - b * b / 2.0f64).ln())) / beta;
             assert!((h.re / want - 1.0).abs() < 1e-14, "ℓ = {ell}, b = {b}: {} vs {want}", h.re);
