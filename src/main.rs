@@ -204,6 +204,11 @@ impl Progress {
     }
 }
 
+/// How many computed points lie on a branch.
+fn points_on(curve: &Curve, branch: Branch) -> usize {
+    curve.points.iter().filter(|p| p.branch == branch).count()
+}
+
 fn fmt_opt(v: Option<f64>) -> String {
     v.map_or(String::new(), |x| x.to_string())
 }
@@ -291,13 +296,12 @@ fn csv_table(name: &str, file: &SceneFile, turn_values: usize, curve: &Curve, se
     for line in file.to_toml().lines() {
         writeln!(s, "{}", if line.is_empty() { "#".to_string() } else { format!("# {line}") }).ok();
     }
-    let count = |b: Branch| curve.points.iter().filter(|p| p.branch == b).count();
     writeln!(
         s,
         "# points: {} ({} straight, {} plectoneme) at {} turn values; failed points: {}; {seconds:.3} s",
         curve.points.len(),
-        count(Branch::Straight),
-        count(Branch::Plectoneme),
+        points_on(curve, Branch::Straight),
+        points_on(curve, Branch::Plectoneme),
         turn_values,
         curve.failed.len()
     )
@@ -480,7 +484,6 @@ fn write_all(contents: &[(&PathBuf, String)]) -> Result<(), Failure> {
 /// The JSON fields that describe one computed curve (buckling point, branches, failures, notes).
 fn curve_fields(curve: &Curve, turn_values: usize) -> serde_json::Map<String, serde_json::Value> {
     let b = curve.buckling.as_ref();
-    let count = |br: Branch| curve.points.iter().filter(|p| p.branch == br).count();
     let v = json!({
         "buckling_turns": b.map(|b| b.turns),
         "buckling_kind": b.map(|b| kind_name(b.kind)),
@@ -492,8 +495,8 @@ fn curve_fields(curve: &Curve, turn_values: usize) -> serde_json::Map<String, se
         "pitch_angle_deg": b.and_then(|b| b.pitch_angle_deg),
         "turn_values": turn_values,
         "points": curve.points.len(),
-        "straight_points": count(Branch::Straight),
-        "plectoneme_points": count(Branch::Plectoneme),
+        "straight_points": points_on(curve, Branch::Straight),
+        "plectoneme_points": points_on(curve, Branch::Plectoneme),
         "straight_range": curve.straight_range.map(|(a, b)| [a, b]),
         "plectoneme_range": curve.plectoneme_range.map(|(a, b)| [a, b]),
         "straight_metastable": curve.straight_metastable.map(|(a, b)| [a, b]),
@@ -760,12 +763,11 @@ fn curve_cmd(args: &CurveArgs) -> Result<(), Failure> {
             }
             None => println!("buckling    none in the sweep"),
         }
-        let count = |br: Branch| curve.points.iter().filter(|p| p.branch == br).count();
         println!(
             "points      {} ({} straight, {} plectoneme); {} failed",
             curve.points.len(),
-            count(Branch::Straight),
-            count(Branch::Plectoneme),
+            points_on(&curve, Branch::Straight),
+            points_on(&curve, Branch::Plectoneme),
             curve.failed.len()
         );
         for n in &curve.notes {

@@ -239,11 +239,40 @@ fn free_energy_minimum_of_the_glued_family_is_the_plain_end_loop() {
     assert!((sum / eq.free_energy_pn_nm - 1.0).abs() < 1e-12);
 }
 
+/// `minimize_free_energy` at (F, L, ΔLk) reaches the plain end loop that `loop_state` solves independently
+/// (2-unknown Newton): G and the extension to 1e-9 relative, b to 1e-8 (both converge to ≤ 1e-11 in residual;
+/// G is stationary there, so its error is second order), m → 0 (below 1e-12), a positive-definite reduced
+/// Hessian, and the torque G defines (dG/dΔLk/2π, the link multiplier) equal to M3 to `torque_tol` relative.
+fn assert_minimum_is_the_loop_state(f: f64, l: f64, dlk: f64, torque_tol: f64) {
+    use plectoneme::energy::Terms;
+    use plectoneme::plectoneme::loop_state;
+    use plectoneme::solve::SqpOptions;
+    let scene = GluedScene::new(dna(l), f, dlk).unwrap();
+    let ls = loop_state(&scene).unwrap();
+    let eq = plectoneme::minimize_free_energy(&scene, Terms::default(), SqpOptions::default())
+        .unwrap_or_else(|e| panic!("F = {f}, L = {l}, ΔLk = {dlk} (b_loop = {}): {e}", ls.b));
+    let torque = eq.link_torque_pn_nm / eq.state.torque_pn_nm - 1.0;
+    println!(
+        "F = {f}, L = {l}, ΔLk = {dlk}: b = {:.6}, it {}, KKT {:.1e}, dG/dΔLk/2π / M3 − 1 = {torque:.1e}, m {:.1e}",
+        eq.state.b, eq.iterations, eq.kkt_residual, eq.state.turns
+    );
+    let at = format!("F = {f}, L = {l}, ΔLk = {dlk}");
+    assert!((ls.free_energy_pn_nm / eq.free_energy_pn_nm - 1.0).abs() < 1e-9, "{at}: G");
+    assert!((ls.extension_nm / eq.state.extension_nm - 1.0).abs() < 1e-9, "{at}: extension");
+    assert!((ls.b / eq.state.b - 1.0).abs() < 1e-8, "{at}: b {} vs {}", ls.b, eq.state.b);
+    assert!(
+        torque.abs() < torque_tol,
+        "{at}: dG/dΔLk/2π = {} vs M3 = {}",
+        eq.link_torque_pn_nm,
+        eq.state.torque_pn_nm
+    );
+    assert!(eq.state.turns < 1e-12 && eq.reduced_hessian_min_eigenvalue > 0.0, "{at}");
+}
+
 #[test]
 fn loop_state_is_the_free_energy_minimum() {
     // Two routes to the same state: the 2-unknown Newton solve of the plectoneme-free loop and the SQP
-    // minimum of G over the glued family (which drives m → 0). Tolerance 1e-9 relative (both converge to
-    // ≤ 1e-11 in residual; G is stationary there, so its error is second order).
+    // minimum of G over the glued family (which drives m → 0).
     use plectoneme::energy::Terms;
     use plectoneme::plectoneme::loop_state;
     use plectoneme::solve::SqpOptions;
@@ -257,30 +286,9 @@ fn loop_state_is_the_free_energy_minimum() {
         (3.0, 1250.0, 12.0),
         (0.5, 1500.0, 7.0),
     ] {
-        let scene = GluedScene::new(dna(l), f, dlk).unwrap();
-        let ls = loop_state(&scene).unwrap();
-        let eq = plectoneme::minimize_free_energy(&scene, Terms::default(), SqpOptions::default()).unwrap();
-        assert!(
-            (ls.free_energy_pn_nm / eq.free_energy_pn_nm - 1.0).abs() < 1e-9,
-            "{} vs {}",
-            ls.free_energy_pn_nm,
-            eq.free_energy_pn_nm
-        );
-        assert!((ls.b / eq.state.b - 1.0).abs() < 1e-8, "b {} vs {}", ls.b, eq.state.b);
-        assert!((ls.extension_nm / eq.state.extension_nm - 1.0).abs() < 1e-9);
-        // Euler–Lagrange: the torque dG/dΔLk/2π that G defines (the link multiplier) is the loop's twist moment
-        // M3, to 1e-10 relative (the multiplier is the KKT solve's, converged to a scaled residual ≤ 1e-11;
-        // observed ≤ 2.5e-12)
-        println!(
-            "F = {f}, ΔLk = {dlk}: dG/dΔLk/2π / M3 − 1 = {:.1e}",
-            eq.link_torque_pn_nm / eq.state.torque_pn_nm - 1.0
-        );
-        assert!(
-            (eq.link_torque_pn_nm / eq.state.torque_pn_nm - 1.0).abs() < 1e-10,
-            "dG/dΔLk/2π = {} vs M3 = {}",
-            eq.link_torque_pn_nm,
-            eq.state.torque_pn_nm
-        );
+        // the torque G defines is M3 to 1e-10 relative here (the multiplier is the KKT solve's, converged to a
+        // scaled residual ≤ 1e-11; observed ≤ 2.5e-12)
+        assert_minimum_is_the_loop_state(f, l, dlk, 1e-10);
     }
     assert!(solve(&GluedScene::new(dna(1000.0), 1.0, 6.0).unwrap(), GluedMethod::Balance).is_err());
     // Beyond the link the loop holds with a cut (b_loop ≥ 1.1885; here b_loop = 1.42), G falls to the family's
@@ -306,14 +314,11 @@ fn loop_state_is_the_free_energy_minimum() {
 #[test]
 fn free_energy_minimum_over_long_and_short_rods_and_up_to_the_fold() {
     // The minimizer's reach: long rods (up to L = 100 µm, L̃ = 6984, where the end loop's ℓ = ln(z3 − 1) is
-    // about −7000: z3 − 1 = e^ℓ underflows, and the loop's length and derivatives must be formed from ℓ), small links (b_loop down to 0.023, just
-    // above the family's lower bound), and links whose loop needs b up to 1.1796 (the fold is at 1.1885). Every
-    // case reaches the loop state (the independent 2-unknown Newton solve): G to 1e-9 relative and b to 1e-8 (as
-    // in `loop_state_is_the_free_energy_minimum`), and the torque G defines equals M3 to 1e-8 relative: the
-    // multiplier's relative error is about the scaled KKT residual over b (≤ 1e-11/0.02 = 5e-10 for b ≥ 0.02).
-    use plectoneme::energy::Terms;
-    use plectoneme::plectoneme::loop_state;
-    use plectoneme::solve::SqpOptions;
+    // about −7000: z3 − 1 = e^ℓ underflows, and the loop's length and derivatives must be formed from ℓ), small
+    // links (b_loop down to 0.023, just above the family's lower bound), and links whose loop needs b up to
+    // 1.1796 (the fold is at 1.1885). Every case reaches the loop state (`assert_minimum_is_the_loop_state`),
+    // with the torque G defines equal to M3 to 1e-8 relative: the multiplier's relative error is about the
+    // scaled KKT residual over b (≤ 1e-11/0.02 = 5e-10 for b ≥ 0.02).
     for (f, l, dlk) in [
         (3.0, 3000.0, 3.0),
         (20.0, 1000.0, 3.0),
@@ -328,25 +333,7 @@ fn free_energy_minimum_over_long_and_short_rods_and_up_to_the_fold() {
         (0.5, 1000.0, 5.0),
         (2.0, 1000.0, 9.4),
     ] {
-        let scene = GluedScene::new(dna(l), f, dlk).unwrap();
-        let ls = loop_state(&scene).unwrap();
-        let eq = plectoneme::minimize_free_energy(&scene, Terms::default(), SqpOptions::default())
-            .unwrap_or_else(|e| panic!("F = {f}, L = {l}, ΔLk = {dlk} (b_loop = {}): {e}", ls.b));
-        assert!(
-            (ls.free_energy_pn_nm / eq.free_energy_pn_nm - 1.0).abs() < 1e-9,
-            "F = {f}, L = {l}, ΔLk = {dlk}"
-        );
-        assert!((ls.b / eq.state.b - 1.0).abs() < 1e-8, "b {} vs {}", ls.b, eq.state.b);
-        println!(
-            "F = {f}, L = {l}, ΔLk = {dlk}: b = {:.6}, it {}, KKT {:.1e}, torque {:.2e}, m {:.1e}",
-            eq.state.b,
-            eq.iterations,
-            eq.kkt_residual,
-            eq.link_torque_pn_nm / eq.state.torque_pn_nm - 1.0,
-            eq.state.turns
-        );
-        assert!((eq.link_torque_pn_nm / eq.state.torque_pn_nm - 1.0).abs() < 1e-8);
-        assert!(eq.state.turns < 1e-12 && eq.reduced_hessian_min_eigenvalue > 0.0);
+        assert_minimum_is_the_loop_state(f, l, dlk, 1e-8);
     }
 }
 
