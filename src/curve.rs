@@ -2,56 +2,10 @@
 //! branches by continuation, the buckling point where their free energies cross (by Newton on the exact
 //! dΔG/dΔLk = 2π(τ_p − τ_s)), the extension and torque jumps there, the range where each branch exists, and the
 //! post-buckling slope from implicit differentiation (never a finite difference of the curve).
-use crate::error::{ParameterError, SolveError};
-use crate::params::{Conditions, Dna};
-use crate::plectoneme::coexistence::Plectoneme;
-use crate::plectoneme::coexistence::{
-    coexistence_phase, generic_start, minimize_coexistence, straight_state, CoexistenceEquilibrium,
-    CoexistencePhase, Start, StraightState, ThermalScene, ThermalTerms,
-};
-use crate::plectoneme::marko;
-use crate::solve::SqpOptions;
-
-/// How the plectoneme is built.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Construction {
-    /// Helix radius and pitch free; tails and plectoneme at equal torque; the end loop as nucleation cost
-    /// ([`crate::plectoneme::coexistence`]).
-    Coexistence,
-    /// The paper's plectoneme: helix glued to the homoclinic end loop's cut (eq 13), pitch angle from the
-    /// corrected eq 24 with the scene's thermal terms, the same G ([`crate::plectoneme::glued_thermal`]).
-    Glued,
-    /// No plectoneme: the straight (fluctuating) rod only.
-    Straight,
-    /// Marko's two-phase model (PRE 2007) with plectoneme twist stiffness P ([`crate::plectoneme::marko`]).
-    Marko2007,
-}
-
-/// The model a scene asks for.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Model {
-    /// The construction.
-    pub construction: Construction,
-    /// The optional terms.
-    pub terms: ThermalTerms,
-    /// Coefficient of the confinement entropy (1 as printed in eq 21).
-    pub entropy_coefficient: f64,
-    /// Marko's plectoneme twist stiffness P in nm (used by `marko2007`).
-    pub plectoneme_twist_nm: f64,
-}
-
-impl Default for Model {
-    fn default() -> Self {
-        Self {
-            construction: Construction::Coexistence,
-            terms: ThermalTerms::default(),
-            entropy_coefficient: 1.0,
-            plectoneme_twist_nm: 24.0,
-        }
-    }
-}
+use crate::constructions::{straight, Construction, Equilibrium, GluedClosure};
+use crate::error::SolveError;
+use crate::solve::{Prepared, Setup, Start, StartPolicy};
+use straight::StraightState;
 
 /// Which branch a point is on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -82,8 +36,11 @@ pub struct Point {
     pub branch: Branch,
     /// Extension in nm.
     pub extension_nm: f64,
-    /// Torque in pN·nm.
+    /// Torque (the twist moment M3) in pN·nm.
     pub torque_pn_nm: f64,
+    /// The torque G defines, dG/dΔLk/2π, in pN·nm: equal to `torque_pn_nm` at a Kirchhoff equilibrium (it
+    /// differs on the glued family's free-energy minimum).
+    pub link_torque_pn_nm: f64,
     /// Helix radius in nm (plectonemes with a geometry).
     pub radius_nm: Option<f64>,
     /// Pitch angle in degrees.
@@ -99,8 +56,10 @@ pub struct Point {
     /// Whether this branch has the lowest G at this turn (the equilibrium an experiment sees).
     pub stable: bool,
     /// Each term's value in pN·nm (where the construction reports them).
+    #[serde(serialize_with = "crate::constructions::named_map")]
     pub terms: Vec<(String, f64)>,
     /// Named residuals (KKT, constraint, Euler–Lagrange…), all ≈ 0 at an equilibrium.
+    #[serde(serialize_with = "crate::constructions::named_map")]
     pub residuals: Vec<(String, f64)>,
 }
 
@@ -170,90 +129,23 @@ pub struct Curve {
     pub notes: Vec<String>,
 }
 
-/// Where the plectonemic branch's minimizer starts at each turn.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum StartPolicy {
-    /// From the coexistence phase (exact but for Lp; 1 SQP iteration): the default.
-    #[default]
-    Phase,
-    /// From [`crate::plectoneme::coexistence::generic_start`], which uses no phase solution (to measure the
-    /// minimizer from far away).
-    Generic,
-}
-
-/// A validated scene and model, ready to solve.
-#[derive(Debug, Clone, Copy)]
-pub struct Scene {
-    /// The thermal scene (molecule, conditions, terms, constants).
-    pub thermal: ThermalScene,
-    /// The model.
-    pub model: Model,
-    /// Solver options.
-    pub solver: SqpOptions,
-    /// Start of the plectonemic minimizer ([`StartPolicy::Phase`] from [`Scene::new`]).
-    pub start: StartPolicy,
-}
-
-impl Scene {
-    /// Validate and build.
-    ///
-    /// The glued construction always includes the end loop (its helix is cut from it); [`compute`] notes it
-    /// when the scene lists the loop off.
-    pub fn new(
-        dna: Dna,
-        conditions: Conditions,
-        model: Model,
-        solver: SqpOptions,
-    ) -> Result<Self, ParameterError> {
-        // the glued helix is cut from the end loop: the loop is part of the construction
-        let terms = match model.construction {
-            Construction::Glued => ThermalTerms { end_loop: true, ..model.terms },
-            _ => model.terms,
-        };
-        let thermal = ThermalScene::new(dna, conditions, terms, model.entropy_coefficient)?;
-        let (plo, phi) = marko::PLECTONEME_TWIST_RANGE_NM;
-        if !(plo..=phi).contains(&model.plectoneme_twist_nm) {
-            return Err(ParameterError {
-                field: "plectoneme_twist_nm",
-                value: model.plectoneme_twist_nm,
-                range: "[1e-3, 1e5] nm",
-            });
-        }
-        if !(solver.tolerance.is_finite() && solver.tolerance >= 1e-15 && solver.tolerance <= 1e-2) {
-            return Err(ParameterError {
-                field: "tolerance",
-                value: solver.tolerance,
-                range: "[1e-15, 1e-2]",
-            });
-        }
-        if !(1..=100_000).contains(&solver.max_iterations) {
-            return Err(ParameterError {
-                field: "max_iterations",
-                value: solver.max_iterations as f64,
-                range: "[1, 100000]",
-            });
-        }
-        Ok(Self { thermal, model, solver, start: StartPolicy::Phase })
-    }
-}
-
 /// The name of the stretched part's term: Moroz–Nelson tails, or the straight elastic rod when they are off.
-fn tails_term_name(tails: bool) -> &'static str {
-    use crate::plectoneme::coexistence::{ElasticTails, Tails, ThermalTerm};
-    if tails {
+fn tails_term_name(setup: &Setup) -> &'static str {
+    use crate::model::{ElasticTails, Tails, Term};
+    if Tails::included(&setup.model) {
         Tails::NAME
     } else {
         ElasticTails::NAME
     }
 }
 
-fn from_straight(s: &StraightState, tails: bool) -> Point {
+fn from_straight(s: &StraightState, setup: &Setup) -> Point {
     Point {
         turns: s.turns,
         branch: Branch::Straight,
         extension_nm: s.extension_nm,
         torque_pn_nm: s.torque_pn_nm,
+        link_torque_pn_nm: s.torque_pn_nm,
         radius_nm: None,
         pitch_angle_deg: None,
         plectoneme_turns: 0.0,
@@ -261,20 +153,30 @@ fn from_straight(s: &StraightState, tails: bool) -> Point {
         free_energy_pn_nm: s.free_energy_pn_nm,
         slope_nm_per_turn: s.slope_nm_per_turn,
         stable: true,
-        terms: vec![(tails_term_name(tails).into(), s.free_energy_pn_nm)],
+        terms: vec![(tails_term_name(setup).into(), s.free_energy_pn_nm)],
         residuals: vec![],
     }
 }
 
-/// A plectonemic point from a construction's observables and its named residuals.
-fn from_plectoneme(e: &Plectoneme, residuals: Vec<(String, f64)>) -> Point {
+/// A plectonemic point from a construction's equilibrium: its named residuals are the minimizer's (KKT,
+/// constraint, reduced Hessian), the Euler–Lagrange residuals and the closures' equations.
+fn from_equilibrium(e: &Equilibrium) -> Point {
+    let mut residuals = Vec::new();
+    if let Some(h) = e.reduced_hessian_min_eigenvalue {
+        residuals.push(("kkt".to_string(), e.kkt_residual));
+        residuals.push(("constraints".to_string(), e.constraint_residual));
+        residuals.push(("reduced_hessian_min_eigenvalue".to_string(), h));
+    }
+    residuals.extend(e.euler_lagrange.iter().cloned());
+    residuals.extend(e.closure_residuals.iter().cloned());
     Point {
         turns: e.turns,
         branch: Branch::Plectoneme,
         extension_nm: e.extension_nm,
         torque_pn_nm: e.torque_pn_nm,
-        radius_nm: Some(e.radius_nm),
-        pitch_angle_deg: Some(e.pitch_angle_rad.to_degrees()),
+        link_torque_pn_nm: e.link_torque_pn_nm,
+        radius_nm: e.radius_nm,
+        pitch_angle_deg: e.pitch_angle_rad.map(f64::to_degrees),
         plectoneme_turns: e.plectoneme_turns,
         plectoneme_length_nm: e.plectoneme_length_nm,
         free_energy_pn_nm: e.free_energy_pn_nm,
@@ -285,93 +187,46 @@ fn from_plectoneme(e: &Plectoneme, residuals: Vec<(String, f64)>) -> Point {
     }
 }
 
-fn from_coexistence(e: &CoexistenceEquilibrium) -> Point {
-    let el = ["equal_torque", "radial_balance", "pitch_angle_eq24", "phase_coexistence"];
-    let mut residuals = vec![
-        ("kkt".to_string(), e.kkt_residual),
-        ("link_constraint".to_string(), e.constraint_residual),
-        ("reduced_hessian_min_eigenvalue".to_string(), e.reduced_hessian_min_eigenvalue),
-    ];
-    residuals.extend(el.iter().zip(e.euler_lagrange).map(|(n, v)| (n.to_string(), v)));
-    from_plectoneme(e, residuals)
-}
-
-/// The plectonemic branch's solver, with its continuation state.
+/// The plectonemic branch's solver, with the construction's precomputation.
 struct PlectonemeBranch<'a> {
-    scene: &'a Scene,
-    phase: Option<CoexistencePhase>,
-    marko: Option<marko::MarkoPlateau>,
-    glued: Option<crate::plectoneme::glued_thermal::GluedHelix>,
+    setup: &'a Setup,
+    prepared: Prepared,
+    /// The glued family's last minimizer and its |ΔLk| (continuation along the sweep).
+    last: Option<(f64, Vec<f64>)>,
 }
 
 impl<'a> PlectonemeBranch<'a> {
-    fn new(scene: &'a Scene) -> Result<Self, SolveError> {
-        let marko = match scene.model.construction {
-            Construction::Marko2007 => Some(marko::plateau(&scene.thermal, scene.model.plectoneme_twist_nm)?),
-            _ => None,
-        };
-        let phase = match scene.model.construction {
-            Construction::Coexistence => Some(coexistence_phase(&scene.thermal)?),
-            _ => None,
-        };
-        let glued = match scene.model.construction {
-            Construction::Glued => {
-                Some(crate::plectoneme::glued_thermal::pitch_closed_helix(&scene.thermal)?)
-            }
-            _ => None,
-        };
-        Ok(Self { scene, phase, marko, glued })
+    fn new(setup: &'a Setup) -> Result<Self, SolveError> {
+        Ok(Self { setup, prepared: setup.prepare()?, last: None })
     }
 
     fn solve(&mut self, turns: f64) -> Result<Point, SolveError> {
-        let sc = &self.scene.thermal;
-        match self.scene.model.construction {
-            Construction::Straight => Err(SolveError::Domain(crate::DomainError::new(
+        let s = self.setup;
+        if s.construction == Construction::Straight {
+            return Err(SolveError::Domain(crate::DomainError::new(
                 "curve",
                 "construction",
                 0.0,
                 "a construction with a plectoneme",
-            ))),
-            Construction::Coexistence => {
-                // the phase start is exact but for Lp (and the loop's small shift): 1–3 SQP iterations
-                let start = match self.scene.start {
-                    StartPolicy::Phase => Start::Phase(self.phase.expect("phase computed for coexistence")),
-                    StartPolicy::Generic => Start::Warm(generic_start(sc, turns)?),
-                };
-                Ok(from_coexistence(&minimize_coexistence(sc, turns, start, self.scene.solver)?))
-            }
-            Construction::Marko2007 => {
-                let p = self.marko.as_ref().expect("plateau computed for marko2007");
-                let s = marko::state(sc, p, self.scene.model.plectoneme_twist_nm, turns)?;
-                Ok(Point {
-                    turns,
-                    branch: Branch::Plectoneme,
-                    extension_nm: s.extension_nm,
-                    torque_pn_nm: s.torque_pn_nm,
-                    radius_nm: None,
-                    pitch_angle_deg: None,
-                    plectoneme_turns: 0.0,
-                    plectoneme_length_nm: s.plectoneme_fraction * sc.dna.length_nm,
-                    free_energy_pn_nm: s.free_energy_pn_nm,
-                    slope_nm_per_turn: s.slope_nm_per_turn,
-                    stable: true,
-                    terms: vec![
-                        (tails_term_name(sc.terms.tails).into(), s.tails_free_energy_pn_nm),
-                        ("plectoneme_twist".into(), s.plectoneme_free_energy_pn_nm),
-                    ],
-                    residuals: vec![],
-                })
-            }
-            Construction::Glued => {
-                let h = self.glued.as_ref().expect("helix computed for glued");
-                let p = crate::plectoneme::glued_thermal::glued_state(sc, h, turns)?;
-                let names = ["tangency_eq13", "pitch_angle_eq24", "link"];
-                Ok(from_plectoneme(
-                    &p,
-                    names.iter().zip(p.residuals).map(|(n, v)| (n.to_string(), v)).collect(),
-                ))
-            }
+            )));
         }
+        let start = match (s.construction, s.start) {
+            (Construction::Coexistence, StartPolicy::Generic) => {
+                Start::Warm(crate::constructions::coexistence::generic_start(&s.model, turns)?.to_vec())
+            }
+            _ => Start::Prepared(self.prepared),
+        };
+        if s.construction == Construction::Glued && s.glued_closure == GluedClosure::FreeEnergy {
+            // continuation: from the minimizer one step before (within a turn), else from the family's grid
+            let near = self.last.as_ref().filter(|(n, _)| (n - turns.abs()).abs() <= 1.0);
+            let e = match near.map(|(_, x)| s.minimize(turns, Start::Warm(x.clone()))) {
+                Some(Ok(e)) => e,
+                _ => s.minimize(turns, start)?,
+            };
+            self.last = Some((turns.abs(), e.x.clone()));
+            return Ok(from_equilibrium(&e));
+        }
+        Ok(from_equilibrium(&s.minimize(turns, start)?))
     }
 }
 
@@ -394,11 +249,11 @@ fn transition(kind: BucklingKind, turns: f64, s: &StraightState, p: &Point) -> B
 }
 
 /// Buckling by Newton on ΔG(n) = G_p(n) − G_s(n) with ΔG′ = 2π(τ_p − τ_s), bracketed by [lo, hi].
-fn buckling(scene: &Scene, branch: &mut PlectonemeBranch, lo: f64, hi: f64) -> Result<Buckling, SolveError> {
-    let sc = &scene.thermal;
-    let (n, (s, p), _) = crate::solve::bracketed_root(
+fn buckling(scene: &Setup, branch: &mut PlectonemeBranch, lo: f64, hi: f64) -> Result<Buckling, SolveError> {
+    let sc = &scene.model;
+    let (n, (s, p), _) = crate::numerics::bracketed_root(
         |n| {
-            let s = straight_state(sc, n)?;
+            let s = straight::state(sc, n)?;
             let p = branch.solve(n)?;
             let d = p.free_energy_pn_nm - s.free_energy_pn_nm;
             let dd = 2.0 * std::f64::consts::PI * (p.torque_pn_nm - s.torque_pn_nm);
@@ -420,16 +275,16 @@ fn buckling(scene: &Scene, branch: &mut PlectonemeBranch, lo: f64, hi: f64) -> R
 /// constructions, the first plectonemic turn of the grid, `n_first`); the jumps there are the branches'
 /// differences (zero when the branches meet).
 fn continuous_onset(
-    scene: &Scene,
+    scene: &Setup,
     branch: &mut PlectonemeBranch,
     n_first: f64,
 ) -> Result<Buckling, SolveError> {
-    let sc = &scene.thermal;
-    let n = match branch.phase {
-        Some(ph) => crate::plectoneme::coexistence::branch_range(sc, &ph)?.0 * (1.0 + 1e-6),
-        None => n_first,
+    let sc = &scene.model;
+    let n = match branch.prepared {
+        Prepared::Phase(ph) => crate::constructions::coexistence::branch_range(sc, &ph)?.0 * (1.0 + 1e-6),
+        _ => n_first,
     };
-    let s = straight_state(sc, n)?;
+    let s = straight::state(sc, n)?;
     let p = branch.solve(n)?;
     Ok(transition(BucklingKind::Continuous, n, &s, &p))
 }
@@ -487,15 +342,15 @@ fn locate_transition(pairs: &[(Option<(f64, f64)>, Option<(f64, f64)>)]) -> Tran
 /// The straight branch's stability limit: the largest ΔLk of the straight state (its maximum torque), found
 /// by bisection between the last straight turn below `n_plect` and `n_plect`, with the jump to the plectoneme.
 fn stability_limit(
-    scene: &Scene,
+    scene: &Setup,
     branch: &mut PlectonemeBranch,
     n_plect: f64,
 ) -> Result<Buckling, SolveError> {
-    let sc = &scene.thermal;
+    let sc = &scene.model;
     let (mut lo, mut hi) = (0.0, n_plect);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        if straight_state(sc, mid).is_ok() {
+        if straight::state(sc, mid).is_ok() {
             lo = mid;
         } else {
             hi = mid;
@@ -504,7 +359,7 @@ fn stability_limit(
             break;
         }
     }
-    let s = straight_state(sc, lo)?;
+    let s = straight::state(sc, lo)?;
     let p = branch.solve(lo)?;
     Ok(transition(BucklingKind::StabilityLimit, lo, &s, &p))
 }
@@ -539,20 +394,14 @@ fn sweep(
 /// Compute the curve over `turns` (any order; computed in ascending order for continuation). `progress` is
 /// called with the number of turn values done. Solver failures are listed in [`Curve::failed`], never
 /// dropped; a branch that does not exist at a turn is simply absent there.
-pub fn compute(scene: &Scene, turns: &[f64], progress: &mut dyn FnMut(usize)) -> Curve {
-    let sc = &scene.thermal;
+pub fn compute(scene: &Setup, turns: &[f64], progress: &mut dyn FnMut(usize)) -> Curve {
+    let sc = &scene.model;
     let mut sorted: Vec<f64> = turns.to_vec();
     sorted.sort_by(f64::total_cmp);
     let mut points = Vec::new();
     let mut failed = Vec::new();
     let mut notes = Vec::new();
-    if scene.model.construction == Construction::Glued && !scene.model.terms.end_loop {
-        notes.push(
-            "glued construction: the end loop is part of it (the helix is cut from the loop); included"
-                .into(),
-        );
-    }
-    let has_plectoneme = scene.model.construction != Construction::Straight;
+    let has_plectoneme = scene.construction != Construction::Straight;
     let (mut branch, branch_error) = match PlectonemeBranch::new(scene) {
         Ok(b) => (Some(b), None),
         Err(e) if is_absent(&e) => {
@@ -573,7 +422,7 @@ pub fn compute(scene: &Scene, turns: &[f64], progress: &mut dyn FnMut(usize)) ->
             reason: format!("plectonemic branch set-up (every turn of the branch): {e}"),
         });
     }
-    let mut straight = |n: f64| straight_state(sc, n).map(|s| from_straight(&s, sc.terms.tails));
+    let mut straight = |n: f64| straight::state(sc, n).map(|s| from_straight(&s, scene));
     let pairs = {
         let mut plect = |n: f64| -> Result<Point, SolveError> {
             match (branch.as_mut(), &branch_error) {
@@ -647,9 +496,9 @@ pub fn compute(scene: &Scene, turns: &[f64], progress: &mut dyn FnMut(usize)) ->
     };
     let (straight_metastable, plectoneme_metastable) = (metastable(true), metastable(false));
     let buckling = match branch.as_mut() {
-        Some(b) if scene.model.construction == Construction::Marko2007 && plectoneme_range.is_some() => {
+        Some(PlectonemeBranch { prepared: Prepared::Plateau(p), .. }) if plectoneme_range.is_some() => {
             // the two-phase free energies meet tangentially where the plateau starts (a continuous transition)
-            let p = b.marko.expect("plateau computed for marko2007");
+            let p = *p;
             let n = sc.dna.length_nm * p.stretched_link_density / (2.0 * std::f64::consts::PI);
             Some(Buckling {
                 turns: n,
@@ -726,6 +575,7 @@ mod tests {
             branch,
             extension_nm: 1.0,
             torque_pn_nm: 1.0,
+            link_torque_pn_nm: 1.0,
             radius_nm: None,
             pitch_angle_deg: None,
             plectoneme_turns: 0.0,

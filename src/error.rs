@@ -55,6 +55,9 @@ pub enum SolveError {
     /// The model could not be evaluated at a trial point (an argument left its domain).
     #[error(transparent)]
     Domain(#[from] DomainError),
+    /// The scene is invalid (the message names the key, its value and the valid range).
+    #[error("invalid scene: {0}")]
+    InvalidScene(String),
     /// A numerical failure inside the solver (singular system, failed line search), with a description.
     #[error("solver failure: {0}")]
     Internal(String),

@@ -7,9 +7,16 @@
 //! 2 bad input (nothing is written).
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use plectoneme::curve::{compute, Branch, Buckling, BucklingKind, Curve, FailedPoint, Point, Scene};
-use plectoneme::plot::{Chart, Series};
-use plectoneme::scene::{self, SceneError, SceneFile};
+use plectoneme::curve::{compute, Branch, BucklingKind, Curve, FailedPoint, Point};
+use plectoneme::output::files::write_all;
+use plectoneme::output::json::CurveSummary;
+use plectoneme::output::plots::{curve_chart, family_chart, FamilyMember};
+use plectoneme::output::table::csv_table;
+use plectoneme::output::text::{
+    construction_name, describe_failed, family_label, one_line, points_on, terms_list,
+};
+use plectoneme::scene::{self, Scene, SceneError};
+use plectoneme::solve::Setup;
 use serde_json::json;
 use std::fmt::Write as _;
 use std::io::IsTerminal;
@@ -104,14 +111,14 @@ impl From<SceneError> for Failure {
 /// A scene resolved from the command line.
 struct Loaded {
     /// The scene as read, overrides applied, name resolved.
-    file: SceneFile,
+    file: Scene,
     /// Where it came from, for the summary ("built-in" or the path).
     origin: String,
     name: String,
-    scene: Scene,
+    scene: Setup,
     turns: Vec<f64>,
     /// The `[family]` members (value, scene file, scene); empty for a single curve.
-    members: Vec<(f64, SceneFile, Scene)>,
+    members: Vec<(f64, Scene, Setup)>,
 }
 
 fn load(args: &SceneArgs) -> Result<Loaded, Failure> {
@@ -204,71 +211,6 @@ impl Progress {
     }
 }
 
-/// How many computed points lie on a branch.
-fn points_on(curve: &Curve, branch: Branch) -> usize {
-    curve.points.iter().filter(|p| p.branch == branch).count()
-}
-
-fn fmt_opt(v: Option<f64>) -> String {
-    v.map_or(String::new(), |x| x.to_string())
-}
-
-fn one_line(s: &str) -> String {
-    s.replace(['\n', '\r'], " ")
-}
-
-fn describe_failed(f: &FailedPoint) -> String {
-    format!("turns {}, {} branch: {}", f.turns, f.branch.name(), one_line(&f.reason))
-}
-
-fn kind_name(k: BucklingKind) -> &'static str {
-    match k {
-        BucklingKind::FreeEnergyCrossing => "free_energy_crossing",
-        BucklingKind::StabilityLimit => "stability_limit",
-        BucklingKind::Continuous => "continuous",
-    }
-}
-
-fn describe_buckling(b: &Buckling) -> String {
-    let mut s = format!(
-        "{} turns ({}): extension jump {} nm, torque jump {} pN·nm, torque plateau {} pN·nm, slope {} nm/turn",
-        b.turns,
-        kind_name(b.kind),
-        b.extension_jump_nm,
-        b.torque_jump_pn_nm,
-        b.torque_plateau_pn_nm,
-        b.slope_nm_per_turn
-    );
-    if let Some(r) = b.radius_nm {
-        write!(s, ", r = {r} nm").ok();
-    }
-    if let Some(a) = b.pitch_angle_deg {
-        write!(s, ", α = {a}°").ok();
-    }
-    s
-}
-
-fn terms_list(file: &SceneFile) -> String {
-    let names: Vec<String> = file
-        .model
-        .terms
-        .iter()
-        .map(|t| serde_json::to_value(t).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default())
-        .collect();
-    if names.is_empty() {
-        "none".into()
-    } else {
-        names.join(", ")
-    }
-}
-
-fn construction_name(file: &SceneFile) -> String {
-    serde_json::to_value(file.model.construction)
-        .ok()
-        .and_then(|v| v.as_str().map(String::from))
-        .unwrap_or_default()
-}
-
 /// The header lines of the human summaries.
 fn describe_scene(l: &Loaded) -> String {
     let f = &l.file;
@@ -285,146 +227,6 @@ fn describe_scene(l: &Loaded) -> String {
         construction_name(f),
         terms_list(f),
     )
-}
-
-/// The CSV: `#` comment lines (version, scene as TOML, convergence report), then the header and one row per
-/// computed point.
-fn csv_table(name: &str, file: &SceneFile, turn_values: usize, curve: &Curve, seconds: f64) -> String {
-    let mut s = String::new();
-    writeln!(s, "# plectoneme {VERSION}: rotation-extension and torque curve of scene `{name}`").ok();
-    writeln!(s, "# scene (as computed, every key written out):").ok();
-    for line in file.to_toml().lines() {
-        writeln!(s, "{}", if line.is_empty() { "#".to_string() } else { format!("# {line}") }).ok();
-    }
-    writeln!(
-        s,
-        "# points: {} ({} straight, {} plectoneme) at {} turn values; failed points: {}; {seconds:.3} s",
-        curve.points.len(),
-        points_on(curve, Branch::Straight),
-        points_on(curve, Branch::Plectoneme),
-        turn_values,
-        curve.failed.len()
-    )
-    .ok();
-    for f in &curve.failed {
-        writeln!(s, "# failed: {}", describe_failed(f)).ok();
-    }
-    match &curve.buckling {
-        Some(b) => writeln!(s, "# buckling: {}", describe_buckling(b)).ok(),
-        None => writeln!(s, "# buckling: none in the sweep").ok(),
-    };
-    let range = |r: Option<(f64, f64)>| r.map_or("nowhere".to_string(), |(a, b)| format!("turns {a} to {b}"));
-    writeln!(
-        s,
-        "# straight branch: {} (metastable: {}); plectonemic branch: {} (metastable: {})",
-        range(curve.straight_range),
-        range(curve.straight_metastable),
-        range(curve.plectoneme_range),
-        range(curve.plectoneme_metastable)
-    )
-    .ok();
-    for n in &curve.notes {
-        writeln!(s, "# note: {}", one_line(n)).ok();
-    }
-    // every term any point reports, in order of first appearance: one energy column each
-    let mut names: Vec<&str> = Vec::new();
-    for (n, _) in curve.points.iter().flat_map(|p| &p.terms) {
-        if !names.contains(&n.as_str()) {
-            names.push(n);
-        }
-    }
-    s.push_str(
-        "turns,state,extension_nm,torque_pn_nm,radius_nm,pitch_angle_deg,plectoneme_turns,plectoneme_length_nm,\
-         free_energy_pn_nm,stable,slope_nm_per_turn",
-    );
-    for n in &names {
-        write!(s, ",energy_{n}_pn_nm").ok();
-    }
-    s.push('\n');
-    for p in &curve.points {
-        write!(
-            s,
-            "{},{},{},{},{},{},{},{},{},{},{}",
-            p.turns,
-            p.branch.name(),
-            p.extension_nm,
-            p.torque_pn_nm,
-            fmt_opt(p.radius_nm),
-            fmt_opt(p.pitch_angle_deg),
-            p.plectoneme_turns,
-            p.plectoneme_length_nm,
-            p.free_energy_pn_nm,
-            p.stable,
-            p.slope_nm_per_turn
-        )
-        .ok();
-        for n in &names {
-            write!(s, ",{}", fmt_opt(p.terms.iter().find(|t| t.0 == *n).map(|t| t.1))).ok();
-        }
-        s.push('\n');
-    }
-    s
-}
-
-/// Both branches of one observable vs turns, and the buckling point as a vertical segment between the two
-/// branches' values there (widened to 3 % of the plot's height where the jump is smaller).
-fn chart(
-    l: &Loaded,
-    curve: &Curve,
-    at_buckling: &[Point],
-    what: &str,
-    y_label: &str,
-    value: fn(&Point) -> f64,
-) -> Chart {
-    let branch = |b: Branch| -> Vec<(f64, f64)> {
-        curve.points.iter().filter(|p| p.branch == b).map(|p| (p.turns, value(p))).collect()
-    };
-    let mut series = vec![
-        Series { name: "straight".into(), points: branch(Branch::Straight), dashed: false },
-        Series { name: "plectoneme".into(), points: branch(Branch::Plectoneme), dashed: false },
-    ];
-    if let Some(b) = &curve.buckling {
-        let ys: Vec<f64> = at_buckling.iter().map(value).filter(|y| y.is_finite()).collect();
-        if !ys.is_empty() {
-            let all: Vec<f64> = curve.points.iter().map(value).filter(|y| y.is_finite()).collect();
-            let span =
-                all.iter().cloned().fold(f64::MIN, f64::max) - all.iter().cloned().fold(f64::MAX, f64::min);
-            let (mut lo, mut hi) =
-                (ys.iter().cloned().fold(f64::MAX, f64::min), ys.iter().cloned().fold(f64::MIN, f64::max));
-            let min_len = 0.03 * span.max(1e-9);
-            if hi - lo < min_len {
-                let c = 0.5 * (lo + hi);
-                (lo, hi) = (c - 0.5 * min_len, c + 0.5 * min_len);
-            }
-            series.push(Series {
-                name: format!("buckling at {:.3} turns", b.turns),
-                points: vec![(b.turns, lo), (b.turns, hi)],
-                dashed: true,
-            });
-        }
-    }
-    let f = &l.file;
-    Chart {
-        title: format!(
-            "{}: {what} vs turns (L = {} nm, F = {} pN, {})",
-            l.name,
-            f.dna.length_nm,
-            f.conditions.force_pn,
-            construction_name(f)
-        ),
-        x_label: "added turns ΔLk".into(),
-        y_label: y_label.into(),
-        series,
-        ..Chart::default()
-    }
-}
-
-/// Write `contents` to a temporary file beside `path` (renamed onto `path` once every output is written).
-fn write_temp(path: &Path, contents: &str) -> std::io::Result<PathBuf> {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-    std::fs::write(&tmp, contents)?;
-    Ok(tmp)
 }
 
 /// Check that `dir` is (or can be made) a directory, before anything is computed.
@@ -456,127 +258,15 @@ fn failure_message(failed: &[FailedPoint], csv: Option<&Path>) -> String {
     s
 }
 
-/// Write every (path, contents) through temporary files, renamed into place only once all are written.
-fn write_all(contents: &[(&PathBuf, String)]) -> Result<(), Failure> {
-    let mut tmps = Vec::new();
-    for (path, text) in contents {
-        match write_temp(path, text) {
-            Ok(tmp) => tmps.push((tmp, *path)),
-            Err(e) => {
-                for (t, _) in &tmps {
-                    std::fs::remove_file(t).ok();
-                }
-                return Err(Failure::Run(format!("cannot write `{}`: {e}", path.display())));
-            }
-        }
-    }
-    for (i, (tmp, path)) in tmps.iter().enumerate() {
-        if let Err(e) = std::fs::rename(tmp, path) {
-            for (t, _) in &tmps[i..] {
-                std::fs::remove_file(t).ok();
-            }
-            return Err(Failure::Run(format!("cannot write `{}`: {e}", path.display())));
-        }
-    }
-    Ok(())
-}
-
-/// The JSON fields that describe one computed curve (buckling point, branches, failures, notes).
-fn curve_fields(curve: &Curve, turn_values: usize) -> serde_json::Map<String, serde_json::Value> {
-    let b = curve.buckling.as_ref();
-    let v = json!({
-        "buckling_turns": b.map(|b| b.turns),
-        "buckling_kind": b.map(|b| kind_name(b.kind)),
-        "extension_jump_nm": b.map(|b| b.extension_jump_nm),
-        "torque_jump_pn_nm": b.map(|b| b.torque_jump_pn_nm),
-        "torque_plateau_pn_nm": b.map(|b| b.torque_plateau_pn_nm),
-        "slope_nm_per_turn": b.map(|b| b.slope_nm_per_turn),
-        "radius_nm": b.and_then(|b| b.radius_nm),
-        "pitch_angle_deg": b.and_then(|b| b.pitch_angle_deg),
-        "turn_values": turn_values,
-        "points": curve.points.len(),
-        "straight_points": points_on(curve, Branch::Straight),
-        "plectoneme_points": points_on(curve, Branch::Plectoneme),
-        "straight_range": curve.straight_range.map(|(a, b)| [a, b]),
-        "plectoneme_range": curve.plectoneme_range.map(|(a, b)| [a, b]),
-        "straight_metastable": curve.straight_metastable.map(|(a, b)| [a, b]),
-        "plectoneme_metastable": curve.plectoneme_metastable.map(|(a, b)| [a, b]),
-        "failed_points": curve.failed.len(),
-        "failed": curve.failed.iter().map(|f| json!({
-            "turns": f.turns, "branch": f.branch.name(), "reason": f.reason
-        })).collect::<Vec<_>>(),
-        "notes": curve.notes,
-    });
-    match v {
-        serde_json::Value::Object(m) => m,
-        _ => unreachable!("a JSON object literal"),
-    }
-}
-
 /// One member of a `[family]` run.
 struct MemberRun {
     value: f64,
-    file: SceneFile,
+    file: Scene,
     curve: Curve,
     /// Both branches exactly at the buckling point (empty without one), for the vertical jump.
     at_buckling: Vec<Point>,
     csv_path: PathBuf,
     seconds: f64,
-}
-
-/// A family member's value as a label with its symbol and unit (`F = 2 pN`), the value in the crate's compact
-/// form (plain for 1e-4 ≤ |v| < 1e6, scientific otherwise: 1e-300 is not 300 digits).
-fn family_label(key: &str, v: f64) -> String {
-    let v = plectoneme::error::show(v);
-    match key {
-        "dna.length_nm" => format!("L = {v} nm"),
-        "dna.bend_modulus_pn_nm2" => format!("Kb = {v} pN·nm²"),
-        "dna.twist_modulus_pn_nm2" => format!("Kt = {v} pN·nm²"),
-        "conditions.force_pn" => format!("F = {v} pN"),
-        "conditions.salt_molar" => format!("salt {v} M"),
-        "conditions.temperature_k" => format!("T = {v} K"),
-        "model.plectoneme_twist_nm" => format!("P = {v} nm"),
-        _ => format!("{} = {v}", key.rsplit('.').next().unwrap_or_default()),
-    }
-}
-
-/// The family's observable vs turns: one series per member, its stable state at each turn value (the
-/// curve an experiment follows; the buckling jump is the step between its two branches).
-fn family_chart(
-    l: &Loaded,
-    runs: &[MemberRun],
-    what: &str,
-    y_label: &str,
-    value: fn(&Point) -> f64,
-) -> Chart {
-    let series = runs
-        .iter()
-        .map(|r| {
-            let mut points: Vec<(f64, f64)> =
-                r.curve.points.iter().filter(|p| p.stable).map(|p| (p.turns, value(p))).collect();
-            // the jump drawn vertically at the buckling point: the branch stable before it first
-            if let Some(b) = &r.curve.buckling {
-                let before = r.curve.points.iter().rfind(|p| p.stable && p.turns < b.turns);
-                let mut jump: Vec<&Point> = r.at_buckling.iter().collect();
-                jump.sort_by_key(|p| before.is_none_or(|q| q.branch != p.branch));
-                let at = points.partition_point(|&(t, _)| t < b.turns);
-                points.splice(at..at, jump.iter().map(|p| (b.turns, value(p))));
-            }
-            Series { name: family_label(&l.file.family.key, r.value), points, dashed: false }
-        })
-        .collect();
-    Chart {
-        title: format!(
-            "{}: {what} vs turns, one curve per {} ({})",
-            l.name,
-            l.file.family.key,
-            construction_name(&l.file)
-        ),
-        x_label: "added turns ΔLk".into(),
-        y_label: y_label.into(),
-        series,
-        ..Chart::default()
-    }
 }
 
 /// `curve` on a scene with a `[family]`: one curve per member, one table each (NAME_KEY_VALUE.csv), and the
@@ -607,22 +297,28 @@ fn family_cmd(args: &CurveArgs, l: &Loaded) -> Result<(), Failure> {
     let seconds = t0.elapsed().as_secs_f64();
     let svg_path = args.out.join(format!("{}.svg", l.name));
     let torque_path = args.out.join(format!("{}_torque.svg", l.name));
+    let members: Vec<FamilyMember> = runs
+        .iter()
+        .map(|r| FamilyMember { value: r.value, curve: &r.curve, at_buckling: &r.at_buckling })
+        .collect();
     let mut contents: Vec<(&PathBuf, String)> =
         runs.iter().map(|r| (&r.csv_path, csv_table(&l.name, &r.file, n, &r.curve, r.seconds))).collect();
     contents.push((
         &svg_path,
-        family_chart(l, &runs, "extension", "extension (nm)", |p| p.extension_nm).to_svg(760.0, 460.0),
+        family_chart(&l.name, &l.file, &members, "extension", "extension (nm)", |p| p.extension_nm)
+            .to_svg(760.0, 460.0),
     ));
     contents.push((
         &torque_path,
-        family_chart(l, &runs, "torque", "torque (pN·nm)", |p| p.torque_pn_nm).to_svg(760.0, 460.0),
+        family_chart(&l.name, &l.file, &members, "torque", "torque (pN·nm)", |p| p.torque_pn_nm)
+            .to_svg(760.0, 460.0),
     ));
-    write_all(&contents)?;
+    write_all(&contents).map_err(Failure::Run)?;
     if args.json {
         let members: Vec<serde_json::Value> = runs
             .iter()
             .map(|r| {
-                let mut m = curve_fields(&r.curve, n);
+                let mut m = CurveSummary::new(&r.curve, n).to_map();
                 m.insert("value".into(), json!(r.value));
                 m.insert("seconds".into(), json!(r.seconds));
                 m.insert("csv".into(), json!(r.csv_path.to_string_lossy()));
@@ -708,19 +404,23 @@ fn curve_cmd(args: &CurveArgs) -> Result<(), Failure> {
         (&csv_path, csv_table(&l.name, &l.file, l.turns.len(), &curve, seconds)),
         (
             &svg_path,
-            chart(&l, &curve, &at_buckling, "extension", "extension (nm)", |p| p.extension_nm)
-                .to_svg(760.0, 460.0),
+            curve_chart(&l.name, &l.file, &curve, &at_buckling, "extension", "extension (nm)", |p| {
+                p.extension_nm
+            })
+            .to_svg(760.0, 460.0),
         ),
         (
             &torque_path,
-            chart(&l, &curve, &at_buckling, "torque", "torque (pN·nm)", |p| p.torque_pn_nm)
-                .to_svg(760.0, 460.0),
+            curve_chart(&l.name, &l.file, &curve, &at_buckling, "torque", "torque (pN·nm)", |p| {
+                p.torque_pn_nm
+            })
+            .to_svg(760.0, 460.0),
         ),
     ];
-    write_all(&contents)?;
+    write_all(&contents).map_err(Failure::Run)?;
     let b = curve.buckling.as_ref();
     if args.json {
-        let mut out = curve_fields(&curve, l.turns.len());
+        let mut out = CurveSummary::new(&curve, l.turns.len()).to_map();
         out.insert("scene".into(), json!(l.name));
         out.insert("version".into(), json!(VERSION));
         out.insert("seconds".into(), json!(seconds));
@@ -785,27 +485,6 @@ fn curve_cmd(args: &CurveArgs) -> Result<(), Failure> {
     }
 }
 
-fn point_json(p: &Point) -> serde_json::Value {
-    let map = |v: &[(String, f64)]| {
-        serde_json::Value::Object(v.iter().map(|(k, x)| (k.clone(), json!(x))).collect())
-    };
-    json!({
-        "branch": p.branch.name(),
-        "stable": p.stable,
-        "turns": p.turns,
-        "extension_nm": p.extension_nm,
-        "torque_pn_nm": p.torque_pn_nm,
-        "radius_nm": p.radius_nm,
-        "pitch_angle_deg": p.pitch_angle_deg,
-        "plectoneme_turns": p.plectoneme_turns,
-        "plectoneme_length_nm": p.plectoneme_length_nm,
-        "free_energy_pn_nm": p.free_energy_pn_nm,
-        "slope_nm_per_turn": p.slope_nm_per_turn,
-        "terms": map(&p.terms),
-        "residuals": map(&p.residuals),
-    })
-}
-
 fn solve_cmd(args: &SolveArgs) -> Result<(), Failure> {
     if !args.turns.is_finite() {
         return Err(Failure::Input(format!("--turns = {} is invalid: valid range is finite", args.turns)));
@@ -828,11 +507,9 @@ fn solve_cmd(args: &SolveArgs) -> Result<(), Failure> {
             "version": VERSION,
             "turns": args.turns,
             "stable": stable,
-            "branches": curve.points.iter().map(point_json).collect::<Vec<_>>(),
+            "branches": &curve.points,
             "failed_points": curve.failed.len(),
-            "failed": curve.failed.iter().map(|f| json!({
-                "turns": f.turns, "branch": f.branch.name(), "reason": f.reason
-            })).collect::<Vec<_>>(),
+            "failed": &curve.failed,
             "notes": curve.notes,
             "seconds": seconds,
         });

@@ -28,16 +28,17 @@
 //!
 //! Every key is optional; a missing key takes the value shown above (the paper's Fig. 5a scene, which is
 //! also [`Dna::default`] and [`Conditions::default`]). Unknown keys are rejected, with the key's dotted name
-//! and its line. Values are validated by [`SceneFile::build`] (the library's [`ParameterError`], with the
+//! and its line. Values are validated by [`Scene::build`] (the library's [`ParameterError`], with the
 //! field's dotted name) and the sweep by [`Sweep::turns`]. The reference of every key is `docs/cli.md`.
 //!
 //! Overrides ([`apply_override`]) act on the parsed TOML document before it is deserialized, so an
 //! overridden key is checked exactly like one in the file: [`load`] does both.
-use crate::curve::{Construction, Model, Scene, StartPolicy};
+use crate::constructions::{Construction, GluedClosure};
 use crate::error::ParameterError;
+use crate::model::{Model, Terms, OPTIONAL_TERMS};
+use crate::numerics::SqpOptions;
 use crate::params::{Conditions, Dna};
-use crate::plectoneme::coexistence::ThermalTerms;
-use crate::solve::SqpOptions;
+use crate::solve::{Setup, StartPolicy};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 use thiserror::Error;
@@ -66,7 +67,7 @@ pub const KEYS: &[(&str, &[&str])] = &[
     ("", &["name", "dna", "conditions", "model", "sweep", "solver", "family"]),
     ("dna", &["length_nm", "bend_modulus_pn_nm2", "twist_modulus_pn_nm2"]),
     ("conditions", &["force_pn", "salt_molar", "temperature_k"]),
-    ("model", &["construction", "terms", "entropy_coefficient", "plectoneme_twist_nm"]),
+    ("model", &["construction", "glued_closure", "terms", "entropy_coefficient", "plectoneme_twist_nm"]),
     ("sweep", &["turns_from", "turns_to", "turns_step"]),
     ("solver", &["method", "tolerance", "max_iterations", "start"]),
     ("family", &["key", "values"]),
@@ -163,32 +164,37 @@ pub enum SceneError {
     },
 }
 
-/// An optional term of the free energy, as named in `model.terms`.
+/// An optional term of G as named in `model.terms`: one of [`OPTIONAL_TERMS`] (each term's `NAME`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Term {
-    /// Fluctuating tails (Moroz–Nelson).
-    Tails,
-    /// Confinement entropy of the helices.
-    Entropy,
-    /// Debye–Hückel electrostatics of the helices.
-    Electrostatics,
-    /// The end loop.
-    EndLoop,
-}
+#[serde(try_from = "String", into = "String")]
+pub struct TermName(usize);
 
-impl Term {
-    /// Every term, in the order of the default list.
-    pub const ALL: [Term; 4] = [Term::Tails, Term::Entropy, Term::Electrostatics, Term::EndLoop];
-
+impl TermName {
     /// The name as written in a scene file.
     pub fn name(self) -> &'static str {
-        match self {
-            Term::Tails => "tails",
-            Term::Entropy => "entropy",
-            Term::Electrostatics => "electrostatics",
-            Term::EndLoop => "end_loop",
-        }
+        OPTIONAL_TERMS[self.0]
+    }
+    /// Every optional term, in the order of the default list.
+    pub fn all() -> Vec<TermName> {
+        (0..OPTIONAL_TERMS.len()).map(TermName).collect()
+    }
+}
+
+impl TryFrom<String> for TermName {
+    type Error = String;
+    fn try_from(s: String) -> Result<Self, String> {
+        OPTIONAL_TERMS.iter().position(|n| *n == s).map(TermName).ok_or_else(|| {
+            format!(
+                "unknown term `{s}`, expected one of {}",
+                OPTIONAL_TERMS.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+            )
+        })
+    }
+}
+
+impl From<TermName> for String {
+    fn from(t: TermName) -> String {
+        t.name().to_string()
     }
 }
 
@@ -240,8 +246,11 @@ impl Default for ConditionsSection {
 pub struct ModelSection {
     /// How the plectoneme is built.
     pub construction: Construction,
+    /// What closes the glued construction: `"free_energy"` (the minimum of G, the default), `"variational"`
+    /// (corrected eq 25; eq 24 with thermal terms) or `"balance"` (corrected eq 17).
+    pub glued_closure: GluedClosure,
     /// The optional terms included (each at most once).
-    pub terms: Vec<Term>,
+    pub terms: Vec<TermName>,
     /// Coefficient of the confinement entropy.
     pub entropy_coefficient: f64,
     /// Marko's plectoneme twist stiffness P in nm (`marko2007` only).
@@ -250,12 +259,12 @@ pub struct ModelSection {
 
 impl Default for ModelSection {
     fn default() -> Self {
-        let m = Model::default();
         Self {
-            construction: m.construction,
-            terms: Term::ALL.to_vec(),
-            entropy_coefficient: m.entropy_coefficient,
-            plectoneme_twist_nm: m.plectoneme_twist_nm,
+            construction: Construction::Coexistence,
+            glued_closure: GluedClosure::FreeEnergy,
+            terms: TermName::all(),
+            entropy_coefficient: 1.0,
+            plectoneme_twist_nm: 24.0,
         }
     }
 }
@@ -366,10 +375,10 @@ impl Default for SolverSection {
     }
 }
 
-/// A scene file, deserialized (not yet validated: see [`SceneFile::build`]).
+/// A scene file, deserialized (not yet validated: see [`Scene::build`]).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
-pub struct SceneFile {
+pub struct Scene {
     /// Name of the scene, used for the output files (letters, digits, `_`, `-`, `.`; not starting with `.`).
     /// The command line uses the file's stem when it is absent.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -429,43 +438,29 @@ fn dotted(field: &str) -> String {
     field.to_string()
 }
 
-impl SceneFile {
-    /// The optional terms as the library's flags; a term listed twice is an error.
-    pub fn thermal_terms(&self) -> Result<ThermalTerms, SceneError> {
-        let mut t = ThermalTerms { tails: false, entropy: false, electrostatics: false, end_loop: false };
-        for term in &self.model.terms {
-            let flag = match term {
-                Term::Tails => &mut t.tails,
-                Term::Entropy => &mut t.entropy,
-                Term::Electrostatics => &mut t.electrostatics,
-                Term::EndLoop => &mut t.end_loop,
-            };
-            if *flag {
-                return Err(SceneError::Invalid {
-                    key: "model.terms".into(),
-                    value: format!(
-                        "[{}]",
-                        self.model
-                            .terms
-                            .iter()
-                            .map(|t| format!("\"{}\"", t.name()))
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                    range: "each term may be listed once".into(),
-                });
-            }
-            *flag = true;
+impl Scene {
+    /// The optional terms; a term listed twice is an error.
+    pub fn terms(&self) -> Result<Terms, SceneError> {
+        let names: Vec<&str> = self.model.terms.iter().map(|t| t.name()).collect();
+        if names.iter().enumerate().any(|(i, n)| names[..i].contains(n)) {
+            return Err(SceneError::Invalid {
+                key: "model.terms".into(),
+                value: format!(
+                    "[{}]",
+                    names.iter().map(|t| format!("\"{t}\"")).collect::<Vec<_>>().join(", ")
+                ),
+                range: "each term may be listed once".into(),
+            });
         }
-        Ok(t)
+        Ok(Terms::from_names(names).expect("term names are checked when read"))
     }
 
-    /// Validate everything and build the library's scene and the turn values of the sweep.
-    pub fn build(&self) -> Result<(Scene, Vec<f64>), SceneError> {
+    /// Validate everything but the family and build the library's [`Setup`].
+    pub fn setup(&self) -> Result<Setup, SceneError> {
         if let Some(name) = &self.name {
             validate_name(name)?;
         }
-        let terms = self.thermal_terms()?;
+        let terms = self.terms()?;
         let d = self.dna;
         let c = self.conditions;
         let dna = Dna {
@@ -475,32 +470,37 @@ impl SceneFile {
         };
         let conditions =
             Conditions { force_pn: c.force_pn, salt_molar: c.salt_molar, temperature_k: c.temperature_k };
-        let model = Model {
-            construction: self.model.construction,
-            terms,
-            entropy_coefficient: self.model.entropy_coefficient,
-            plectoneme_twist_nm: self.model.plectoneme_twist_nm,
-        };
-        let solver =
+        let bad = |e: ParameterError| SceneError::BadValue { key: dotted(e.field), source: e };
+        let model = Model::new(dna, conditions, terms, self.model.entropy_coefficient).map_err(bad)?;
+        let mut setup = Setup::new(model, self.model.construction).map_err(bad)?;
+        setup.glued_closure = self.model.glued_closure;
+        setup.plectoneme_twist_nm = self.model.plectoneme_twist_nm;
+        setup.solver =
             SqpOptions { tolerance: self.solver.tolerance, max_iterations: self.solver.max_iterations };
-        let mut scene = Scene::new(dna, conditions, model, solver)
-            .map_err(|e| SceneError::BadValue { key: dotted(e.field), source: e })?;
-        scene.start = self.solver.start;
+        setup.start = self.solver.start;
+        setup.validate().map_err(bad)?;
+        Ok(setup)
+    }
+
+    /// Validate everything (each `[family]` member too) and build the library's [`Setup`] and the turn values
+    /// of the sweep.
+    pub fn build(&self) -> Result<(Setup, Vec<f64>), SceneError> {
+        let setup = self.setup()?;
         let turns = self.sweep.turns()?;
         for (i, (v, member)) in self.family_members()?.into_iter().enumerate() {
-            member.build().map_err(|e| SceneError::Invalid {
+            member.setup().map_err(|e| SceneError::Invalid {
                 key: format!("family.values[{i}]"),
                 value: crate::error::show(v),
                 range: format!("a valid `{}` ({e})", self.family.key),
             })?;
         }
-        Ok((scene, turns))
+        Ok((setup, turns))
     }
 
     /// The members of the scene's `[family]`, as (value, scene file with that value and no family); empty
     /// when there is no family (an empty `key`, whatever `values` holds). The key must be one of [`FAMILY_KEYS`] and there must be 1 to
-    /// [`MAX_FAMILY`] values; each member is validated by [`SceneFile::build`] like any scene.
-    pub fn family_members(&self) -> Result<Vec<(f64, SceneFile)>, SceneError> {
+    /// [`MAX_FAMILY`] values; each member is validated by [`Scene::build`] like any scene.
+    pub fn family_members(&self) -> Result<Vec<(f64, Scene)>, SceneError> {
         let f = &self.family;
         if f.key.is_empty() {
             return Ok(Vec::new());
@@ -529,7 +529,7 @@ impl SceneFile {
                 });
             }
         }
-        let base = SceneFile { family: Family::default(), ..self.clone() };
+        let base = Scene { family: Family::default(), ..self.clone() };
         let toml::Value::Table(doc) = toml::Value::try_from(&base).expect("a scene file serializes") else {
             unreachable!("a scene file serializes to a table")
         };
@@ -539,12 +539,11 @@ impl SceneFile {
                 let mut d = doc.clone();
                 let value = if v.is_finite() { format!("{v:?}") } else { toml_value(&toml::Value::Float(v)) };
                 apply_override(&mut d, &format!("{}={value}", f.key))?;
-                let member =
-                    SceneFile::deserialize(toml::Value::Table(d)).map_err(|e| SceneError::Invalid {
-                        key: "family.values".into(),
-                        value: value.clone(),
-                        range: e.message().replace('\n', " "),
-                    })?;
+                let member = Scene::deserialize(toml::Value::Table(d)).map_err(|e| SceneError::Invalid {
+                    key: "family.values".into(),
+                    value: value.clone(),
+                    range: e.message().replace('\n', " "),
+                })?;
                 Ok((v, member))
             })
             .collect()
@@ -631,10 +630,10 @@ pub fn parse_document(text: &str) -> Result<toml::Table, SceneError> {
 }
 
 /// Parse a scene file: TOML syntax, unknown keys (with their line) and value types are checked here, the
-/// values' ranges by [`SceneFile::build`].
-pub fn parse(text: &str) -> Result<SceneFile, SceneError> {
+/// values' ranges by [`Scene::build`].
+pub fn parse(text: &str) -> Result<Scene, SceneError> {
     let doc = parse_document(text)?;
-    toml::from_str::<SceneFile>(text).map_err(|e| {
+    toml::from_str::<Scene>(text).map_err(|e| {
         let (line, col) = e.span().map_or((1, 1), |s| line_col(text, s.start));
         let message = e.message().replace('\n', "; ");
         if let Some(name) = message.strip_prefix("unknown field `").and_then(|m| m.split('`').next()) {
@@ -721,7 +720,7 @@ pub fn apply_override(doc: &mut toml::Table, spec: &str) -> Result<(), SceneErro
 
 /// Read a scene from `text` with `overrides` applied in order: the text alone is checked first (so that
 /// an error in the file reports its line), then each override, then the result.
-pub fn load(text: &str, overrides: &[String]) -> Result<SceneFile, SceneError> {
+pub fn load(text: &str, overrides: &[String]) -> Result<Scene, SceneError> {
     let mut file = parse(text)?;
     if overrides.is_empty() {
         return Ok(file);
@@ -729,8 +728,9 @@ pub fn load(text: &str, overrides: &[String]) -> Result<SceneFile, SceneError> {
     let mut doc = parse_document(text)?;
     for spec in overrides {
         apply_override(&mut doc, spec)?;
-        file = SceneFile::deserialize(toml::Value::Table(doc.clone())).map_err(|e| {
-            SceneError::BadOverride { spec: spec.clone(), reason: e.message().replace('\n', " ") }
+        file = Scene::deserialize(toml::Value::Table(doc.clone())).map_err(|e| SceneError::BadOverride {
+            spec: spec.clone(),
+            reason: e.message().replace('\n', " "),
         })?;
     }
     Ok(file)
@@ -749,7 +749,7 @@ mod tests {
     #[test]
     fn keys_match_the_serde_records() {
         // every listed key is accepted by the deserializer, so KEYS and the records agree
-        let file = SceneFile { name: Some("x".into()), ..SceneFile::default() };
+        let file = Scene { name: Some("x".into()), ..Scene::default() };
         let doc: toml::Table = file.to_toml().parse().unwrap();
         for (section, keys) in KEYS {
             for key in *keys {

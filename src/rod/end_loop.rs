@@ -423,13 +423,16 @@ impl<D: DualNum<f64> + Copy> EndLoop<D> {
     /// Bending energy of the loop ∫(Kb/2)κ² ds = F·(h·L1 − ΔZ) = F·(deficit + (h − 1)·L1) in pN·nm;
     /// homoclinic 4βλF (the excess over the straight rod).
     pub fn bending_energy_pn_nm(&self) -> D {
+        self.bending_energy_over_pn_nm(self.lambda * self.k / self.beta * 2.0)
+    }
+
+    /// [`Self::bending_energy_pn_nm`] with the loop's length L1 given (nm): F·(deficit + (h − 1)·L1), the form
+    /// a constrained problem uses while its loop length is an unknown; homoclinic 4βλF whatever L1.
+    pub fn bending_energy_over_pn_nm(&self, length_nm: D) -> D {
         let deficit = self.extension_deficit_nm();
         match self.form {
             LoopForm::Homoclinic => deficit * self.force,
-            LoopForm::Finite => {
-                let l1 = self.lambda * self.k / self.beta * 2.0;
-                (deficit + (self.h() - 1.0) * l1) * self.force
-            }
+            LoopForm::Finite => (deficit + (self.h() - 1.0) * length_nm) * self.force,
         }
     }
 }

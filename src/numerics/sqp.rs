@@ -39,7 +39,7 @@ pub trait ConstrainedProblem<const N: usize, const M: usize> {
 }
 
 /// Options of the minimizer.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SqpOptions {
     /// Tolerance on the scaled KKT residual and on ‖c‖∞.
     pub tolerance: f64,

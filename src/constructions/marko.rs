@@ -1,5 +1,5 @@
 //! Marko's two-phase model (J. F. Marko, Phys. Rev. E 76, 021926 (2007)) as a cheap baseline: a stretched
-//! phase (here the same tails free energy as the thermal model, [`ThermalScene::tails_gibbs`]) coexisting with
+//! phase (here the same tails free energy as the thermal model, [`Model::tails_gibbs`]) coexisting with
 //! a plectoneme phase of zero extension whose free energy per length is kT·P·ω²/2 (P the plectoneme's twist
 //! stiffness, a length; Marko fits P ≈ 24 nm near physiological salt).
 //!
@@ -8,8 +8,8 @@
 //! fraction x = (2πΔLk/L − ω_s)/(ω_p − ω_s) is plectoneme, the extension is (1 − x)·L·ζ(τ*), and the slope
 //! −2π·ζ(τ*)/(ω_p − ω_s) is independent of L and of ΔLk.
 use crate::error::{DomainError, SolveError};
-use crate::plectoneme::coexistence::ThermalScene;
-use crate::solve::bracketed_root;
+use crate::model::Model;
+use crate::numerics::bracketed_root;
 use num_dual::first_derivative;
 use std::f64::consts::PI;
 
@@ -55,7 +55,7 @@ pub struct MarkoState {
 
 /// Solve g(τ) + τ²/(2kT·P) = 0 on (0, τ_max) by bracketed Newton (exact derivative dg/dτ = −ω). No root below
 /// the tails' maximum torque is a typed error.
-pub fn plateau(sc: &ThermalScene, plectoneme_twist_nm: f64) -> Result<MarkoPlateau, SolveError> {
+pub fn plateau(sc: &Model, plectoneme_twist_nm: f64) -> Result<MarkoPlateau, SolveError> {
     if !(PLECTONEME_TWIST_RANGE_NM.0..=PLECTONEME_TWIST_RANGE_NM.1).contains(&plectoneme_twist_nm) {
         return Err(SolveError::Domain(DomainError::new(
             "marko::plateau",
@@ -65,7 +65,7 @@ pub fn plateau(sc: &ThermalScene, plectoneme_twist_nm: f64) -> Result<MarkoPlate
         )));
     }
     let kp = sc.derived.kt_pn_nm * plectoneme_twist_nm; // kT·P in pN·nm²
-    let d = |t: f64| first_derivative(|v| Ok::<_, DomainError>(sc.tails_gibbs(v)? + v * v / (2.0 * kp)), t);
+    let d = |t: f64| first_derivative(|v| Ok::<_, SolveError>(sc.tails_gibbs(v)? + v * v / (2.0 * kp)), t);
     let tmax = sc.max_torque_pn_nm() * (1.0 - 1e-12);
     if d(tmax)?.0 <= 0.0 {
         return Err(SolveError::Domain(DomainError::new(
@@ -102,7 +102,7 @@ pub fn plateau(sc: &ThermalScene, plectoneme_twist_nm: f64) -> Result<MarkoPlate
 
 /// The two-phase state at ΔLk, inside the plateau (ΔLk_s < |ΔLk| < ΔLk_p); outside, a typed error.
 pub fn state(
-    sc: &ThermalScene,
+    sc: &Model,
     p: &MarkoPlateau,
     plectoneme_twist_nm: f64,
     turns: f64,

@@ -1,0 +1,358 @@
+//! The free energy G: one state type ([`State`]), one type per term ([`terms`]), and G their sum
+//! ([`Model::contributions`], [`Model::total`]), with the link and the extension that the constructions
+//! constrain and report (derivation and errata in `docs/model.md`).
+//!
+//!   G = Σ terms = L_t·f_tails(τ) + Lp·[Kb cos⁴α/(2r²) + τ_h²/(2Kt) + f_ent(r, α) + f_el(r, α)] + E_loop,
+//!
+//!   ΔLk = [L_t·ω(τ) + Lp·(τ_h/Kt + sin 2α/(2r))]/2π + W_loop,   extension = L_t·ζ(τ) − δ_loop,
+//!
+//! with f_tails = g + τω (Moroz–Nelson at fixed link, [`moroz_nelson`]; τ²/(2Kt) − F without the `tails`
+//! term), ω = −∂g/∂τ, ζ = −∂g/∂F, and the loop's bending energy, deficit δ and writhe from
+//! [`crate::rod::EndLoop`]. Zero temperature is the same G with the thermal terms off.
+use crate::error::{DomainError, ParameterError, SolveError};
+use crate::params::{Conditions, Derived, Dna};
+use crate::rod::EndLoop as Loop;
+use crate::special::lift::{try_lift, worth_lifting};
+use num_dual::{Dual2SVec64, DualNum};
+use std::f64::consts::PI;
+
+pub mod effective_charge;
+pub mod moroz_nelson;
+mod state;
+pub mod terms;
+
+pub use moroz_nelson::MorozNelson;
+pub use state::{LoopMeasures, State};
+pub use terms::{
+    ElasticTails, Electrostatics, EndLoop, Entropy, HelixBending, HelixDensity, HelixTwist, Tails, Term,
+};
+
+/// The DNA's hard-core radius (nm): the strands of the plectoneme cannot come closer than 2 nm, so r > 1 nm.
+/// (Without it G is unbounded below: as r → 0 and α → 90° with r ∝ cos³α the bending and writhe terms go like
+/// −τ²/(2Kb·cos²α), faster than the entropy and the logarithmic K0 terms can stop them.)
+pub const DNA_RADIUS_NM: f64 = 1.0;
+
+/// The optional terms, by the name a scene's `model.terms` lists them with (each term's `NAME`).
+pub const OPTIONAL_TERMS: [&str; 4] = [Tails::NAME, Entropy::NAME, Electrostatics::NAME, EndLoop::NAME];
+
+/// Which optional terms ([`OPTIONAL_TERMS`]) a model includes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Terms {
+    mask: u8,
+}
+
+impl Default for Terms {
+    /// Every optional term.
+    fn default() -> Self {
+        Self { mask: (1 << OPTIONAL_TERMS.len()) - 1 }
+    }
+}
+
+impl Terms {
+    /// No optional term: the zero-temperature elastic model (the end loop off too).
+    pub fn none() -> Self {
+        Self { mask: 0 }
+    }
+
+    /// The terms named in `names` (each one of [`OPTIONAL_TERMS`]); an unknown name is returned as the error.
+    pub fn from_names<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<Self, &'a str> {
+        let mut t = Self::none();
+        for n in names {
+            t = t.with(n, true).ok_or(n)?;
+        }
+        Ok(t)
+    }
+
+    /// These terms with `name` switched on or off (`None` for a name not in [`OPTIONAL_TERMS`]).
+    pub fn with(self, name: &str, on: bool) -> Option<Self> {
+        let i = OPTIONAL_TERMS.iter().position(|n| *n == name)?;
+        let bit = 1u8 << i;
+        Some(Self { mask: if on { self.mask | bit } else { self.mask & !bit } })
+    }
+
+    /// Whether the optional term `name` is included.
+    pub fn has(&self, name: &str) -> bool {
+        OPTIONAL_TERMS.iter().position(|n| *n == name).is_some_and(|i| self.mask & (1 << i) != 0)
+    }
+
+    /// The included optional terms' names, in the order of [`OPTIONAL_TERMS`].
+    pub fn names(&self) -> Vec<&'static str> {
+        OPTIONAL_TERMS.iter().copied().filter(|n| self.has(n)).collect()
+    }
+}
+
+/// A validated molecule, conditions and choice of terms, with every constant the terms need.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Model {
+    /// The molecule.
+    pub dna: Dna,
+    /// Force, salt, temperature.
+    pub conditions: Conditions,
+    /// kT, λ, persistence lengths, Bjerrum and Debye lengths.
+    pub derived: Derived,
+    /// The optional terms included.
+    pub terms: Terms,
+    /// Coefficient c_ent of the confinement entropy (1 as printed in eq 21).
+    pub entropy_coefficient: f64,
+    /// Effective linear charge ν in e/nm (0 without electrostatics).
+    pub charge_per_nm: f64,
+    /// The tails' Moroz–Nelson free energy.
+    pub moroz_nelson: MorozNelson,
+}
+
+impl Model {
+    /// Validate and build. The effective charge ν is looked up only when electrostatics is included (its table
+    /// covers 1 mM–1 M); `entropy_coefficient` (1 as printed in eq 21) must be in [0, 1e3].
+    pub fn new(
+        dna: Dna,
+        conditions: Conditions,
+        terms: Terms,
+        entropy_coefficient: f64,
+    ) -> Result<Self, ParameterError> {
+        let derived = Derived::new(&dna, &conditions)?;
+        // the model's working ranges (wider than any experiment; beyond them the torque scale √(Kb·F) and the
+        // link densities overflow or underflow)
+        for (field, v, lo, hi, range) in [
+            ("bend_modulus_pn_nm2", dna.bend_modulus_pn_nm2, 1e-3, 1e7, "[1e-3, 1e7] pN·nm²"),
+            ("twist_modulus_pn_nm2", dna.twist_modulus_pn_nm2, 1e-3, 1e7, "[1e-3, 1e7] pN·nm²"),
+            ("force_pn", conditions.force_pn, 1e-6, 1e4, "[1e-6, 1e4] pN"),
+            ("length_nm", dna.length_nm, 1e-3, 1e9, "[1e-3, 1e9] nm"),
+        ] {
+            if !(lo..=hi).contains(&v) {
+                return Err(ParameterError { field, value: v, range });
+            }
+        }
+        if !(0.0..=1e3).contains(&entropy_coefficient) {
+            return Err(ParameterError {
+                field: "entropy_coefficient",
+                value: entropy_coefficient,
+                range: "[0, 1e3]",
+            });
+        }
+        let charge_per_nm = if terms.has(Electrostatics::NAME) {
+            effective_charge::effective_charge_per_nm(conditions.salt_molar)?
+        } else {
+            0.0
+        };
+        let moroz_nelson = MorozNelson {
+            kb_pn_nm2: dna.bend_modulus_pn_nm2,
+            kt_pn_nm2: dna.twist_modulus_pn_nm2,
+            kt_thermal_pn_nm: derived.kt_pn_nm,
+        };
+        let model =
+            Self { dna, conditions, derived, terms, entropy_coefficient, charge_per_nm, moroz_nelson };
+        let l_over_lambda = dna.length_nm / derived.lambda_nm;
+        if !(l_over_lambda.is_normal() && l_over_lambda < 1e12) {
+            return Err(ParameterError {
+                field: "length_nm",
+                value: dna.length_nm,
+                range: "L/λ in [1e-300, 1e12] with λ = √(Kb/F)",
+            });
+        }
+        if Tails::included(&model) && model.max_torque_pn_nm() <= 0.0 {
+            return Err(ParameterError {
+                field: "force_pn",
+                value: conditions.force_pn,
+                range: "Kb·F > 9kT²/32 (below it the Moroz–Nelson tails are not a stretched state)",
+            });
+        }
+        Ok(model)
+    }
+
+    /// The zero-temperature elastic model of a molecule at force F: no optional term but the end loop (the
+    /// paper's §4–5; salt and temperature at their defaults, unused).
+    pub fn elastic(dna: Dna, force_pn: f64) -> Result<Self, ParameterError> {
+        let conditions = Conditions { force_pn, ..Conditions::default() };
+        let terms = Terms::none().with(EndLoop::NAME, true).expect("end_loop is an optional term");
+        Self::new(dna, conditions, terms, 1.0)
+    }
+
+    /// λ = √(Kb/F) in nm.
+    pub fn lambda_nm(&self) -> f64 {
+        self.derived.lambda_nm
+    }
+
+    /// √(Kb·F), the torque unit, in pN·nm.
+    pub fn torque_unit_pn_nm(&self) -> f64 {
+        (self.dna.bend_modulus_pn_nm2 * self.conditions.force_pn).sqrt()
+    }
+
+    /// The largest torque of the straight state: the tails' 2√(Kb·F − 9kT²/32) (where their extension reaches
+    /// 0, [`MorozNelson::max_torque_pn_nm`]), or 2√(Kb·F) without fluctuations, in pN·nm.
+    pub fn max_torque_pn_nm(&self) -> f64 {
+        if Tails::included(self) {
+            self.moroz_nelson.max_torque_pn_nm(self.conditions.force_pn)
+        } else {
+            2.0 * self.torque_unit_pn_nm()
+        }
+    }
+
+    /// Every included term's value on `s`, in the order G sums them. Adding a term: its file in [`terms`] and
+    /// one line here.
+    pub fn contributions<D: DualNum<f64> + Copy>(
+        &self,
+        s: &State<D>,
+    ) -> Result<Vec<(&'static str, D)>, SolveError> {
+        let mut c = Vec::with_capacity(7);
+        self.add::<Tails, D>(s, &mut c)?;
+        self.add::<ElasticTails, D>(s, &mut c)?;
+        self.add::<HelixBending, D>(s, &mut c)?;
+        self.add::<HelixTwist, D>(s, &mut c)?;
+        self.add::<Entropy, D>(s, &mut c)?;
+        self.add::<Electrostatics, D>(s, &mut c)?;
+        self.add::<EndLoop, D>(s, &mut c)?;
+        Ok(c)
+    }
+
+    fn add<T: Term, D: DualNum<f64> + Copy>(
+        &self,
+        s: &State<D>,
+        c: &mut Vec<(&'static str, D)>,
+    ) -> Result<(), SolveError> {
+        if T::included(self) {
+            c.push((T::NAME, T::value(self, s)?));
+        }
+        Ok(())
+    }
+
+    /// G = Σ [`Self::contributions`], in pN·nm.
+    pub fn total<D: DualNum<f64> + Copy>(&self, s: &State<D>) -> Result<D, SolveError> {
+        Ok(self.contributions(s)?.into_iter().fold(D::zero(), |g, (_, v)| g + v))
+    }
+
+    /// The helix's free energy per unit length of DNA in the plectoneme f_hel (pN): G of `s` with Lp = 1 nm,
+    /// no tails and no loop.
+    pub fn helix_free_energy_per_length<D: DualNum<f64> + Copy>(
+        &self,
+        s: &State<D>,
+    ) -> Result<D, SolveError> {
+        let unit = State { tails_length_nm: D::zero(), end_loop: None, ..s.per_unit_plectoneme_length() };
+        self.total(&unit)
+    }
+
+    /// The tails' free energy per length at fixed link f = g + τω (pN): the tails' term at unit length.
+    pub fn tails_free_energy<D: DualNum<f64> + Copy>(&self, tau: D) -> Result<D, SolveError> {
+        let unit = State {
+            tails_length_nm: D::one(),
+            torque_pn_nm: tau,
+            plectoneme_length_nm: D::zero(),
+            radius_nm: D::one(),
+            pitch_angle_rad: D::from(1.0),
+            helix_torque_pn_nm: D::zero(),
+            end_loop: None,
+        };
+        if Tails::included(self) {
+            Tails::value(self, &unit)
+        } else {
+            ElasticTails::value(self, &unit)
+        }
+    }
+
+    /// The tails' Gibbs energy per length at fixed torque g = f − τω, in pN.
+    pub fn tails_gibbs<D: DualNum<f64> + Copy>(&self, tau: D) -> Result<D, SolveError> {
+        Ok(self.tails_free_energy(tau)? - tau * self.tails_link_density(tau)?)
+    }
+
+    /// The tails' link density ω = 2π·Lk/L in rad/nm: Moroz–Nelson's −∂g/∂τ, or τ/Kt without fluctuations.
+    pub fn tails_link_density<D: DualNum<f64> + Copy>(&self, tau: D) -> Result<D, DomainError> {
+        if Tails::included(self) {
+            self.moroz_nelson.link_density_of(D::from(self.conditions.force_pn), tau)
+        } else {
+            Ok(tau / self.dna.twist_modulus_pn_nm2)
+        }
+    }
+
+    /// The tails' extension per length ζ = −∂g/∂F: Moroz–Nelson's, or 1 without fluctuations.
+    pub fn tails_extension<D: DualNum<f64> + Copy>(&self, tau: D) -> Result<D, DomainError> {
+        if Tails::included(self) {
+            self.moroz_nelson.extension_per_length_of(D::from(self.conditions.force_pn), tau)
+        } else {
+            Ok(D::one())
+        }
+    }
+
+    /// The helices' link density (twist plus writhe per length of DNA in the plectoneme) τ_h/Kt + sin 2α/(2r),
+    /// in rad/nm.
+    pub fn helix_link_density<D: DualNum<f64> + Copy>(&self, s: &State<D>) -> D {
+        s.helix_torque_pn_nm / self.dna.twist_modulus_pn_nm2
+            + (s.pitch_angle_rad * 2.0).sin() / (s.radius_nm * 2.0)
+    }
+
+    /// Total link of a state (turns): tails, helices (twist and writhe) and loop writhe.
+    pub fn link<D: DualNum<f64> + Copy>(&self, s: &State<D>) -> Result<D, SolveError> {
+        let w = lifted1(
+            s.torque_pn_nm,
+            |t| Ok(self.tails_link_density(t)?),
+            |t| Ok(self.tails_link_density(t)?),
+        )?;
+        let mut lk =
+            (s.tails_length_nm * w + s.plectoneme_length_nm * self.helix_link_density(s)) / (2.0 * PI);
+        if let Some(l) = s.end_loop {
+            lk += l.writhe;
+        }
+        Ok(lk)
+    }
+
+    /// Extension (nm): the tails' L_t·ζ(τ) less the loop's deficit.
+    pub fn extension<D: DualNum<f64> + Copy>(&self, s: &State<D>) -> Result<D, SolveError> {
+        let mut z = s.tails_length_nm * self.tails_extension(s.torque_pn_nm)?;
+        if let Some(l) = s.end_loop {
+            z -= l.extension_deficit_nm;
+        }
+        Ok(z)
+    }
+
+    /// The homoclinic end loop at torque τ (F and Kb of the model).
+    pub fn homoclinic_loop<D: DualNum<f64> + Copy>(&self, tau: D) -> Result<Loop<D>, DomainError> {
+        Loop::homoclinic(D::from(self.conditions.force_pn), D::from(self.dna.bend_modulus_pn_nm2), tau)
+    }
+
+    /// The homoclinic loop's measures at torque τ if the model includes the loop (`None` otherwise): computed
+    /// once on a one-variable dual and lifted ([`lifted1`]).
+    pub fn homoclinic_loop_measures<D: DualNum<f64> + Copy>(
+        &self,
+        tau: D,
+    ) -> Result<Option<LoopMeasures<D>>, SolveError> {
+        if !EndLoop::included(self) {
+            return Ok(None);
+        }
+        fn measures<E: DualNum<f64> + Copy>(l: &Loop<E>) -> [E; 3] {
+            [l.bending_energy_pn_nm(), l.extension_deficit_nm(), l.writhe()]
+        }
+        let [bending, deficit, writhe] = if worth_lifting::<D, 1>() {
+            try_lift([tau], |[t]| Ok::<_, SolveError>(measures(&self.homoclinic_loop(t)?)))?
+        } else {
+            measures(&self.homoclinic_loop(tau)?)
+        };
+        Ok(Some(LoopMeasures { bending_energy_pn_nm: bending, extension_deficit_nm: deficit, writhe }))
+    }
+}
+
+/// A density of one scalar on any dual type: directly on small types; on large ones (the SQP's Hessian duals)
+/// once on a one-variable second-order dual and lifted by the chain rule ([`crate::special`]'s `lift`), the
+/// same value and derivatives at a fraction of the cost. `direct` and `small` are the same function at the two
+/// types.
+pub(crate) fn lifted1<D: DualNum<f64> + Copy>(
+    x: D,
+    direct: impl FnOnce(D) -> Result<D, SolveError>,
+    small: impl FnOnce(Dual2SVec64<1>) -> Result<Dual2SVec64<1>, SolveError>,
+) -> Result<D, SolveError> {
+    if worth_lifting::<D, 1>() {
+        Ok(try_lift([x], |[y]| Ok::<_, SolveError>([small(y)?]))?[0])
+    } else {
+        direct(x)
+    }
+}
+
+/// [`lifted1`] for a density of two scalars.
+pub(crate) fn lifted2<D: DualNum<f64> + Copy>(
+    x: [D; 2],
+    direct: impl FnOnce(D, D) -> Result<D, SolveError>,
+    small: impl FnOnce(Dual2SVec64<2>, Dual2SVec64<2>) -> Result<Dual2SVec64<2>, SolveError>,
+) -> Result<D, SolveError> {
+    if worth_lifting::<D, 2>() {
+        Ok(try_lift(x, |[a, b]| Ok::<_, SolveError>([small(a, b)?]))?[0])
+    } else {
+        direct(x[0], x[1])
+    }
+}

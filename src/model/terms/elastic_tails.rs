@@ -1,0 +1,26 @@
+//! Straight elastic tails, the kT → 0 limit of [`super::Tails`] (used when the `tails` term is off):
+//! L_t·(τ²/(2Kt) − F).
+use super::Term;
+use crate::error::SolveError;
+use crate::model::{Model, State, Tails};
+use num_dual::DualNum;
+
+/// Straight elastic tails: L_t·(τ²/(2Kt) − F).
+pub struct ElasticTails;
+
+impl ElasticTails {
+    /// Free energy per length at fixed link, τ²/(2Kt) − F, in pN.
+    pub fn density<D: DualNum<f64> + Copy>(m: &Model, tau: D) -> D {
+        tau * tau / (2.0 * m.dna.twist_modulus_pn_nm2) - m.conditions.force_pn
+    }
+}
+
+impl Term for ElasticTails {
+    const NAME: &'static str = "elastic_tails";
+    fn included(m: &Model) -> bool {
+        !Tails::included(m)
+    }
+    fn value<D: DualNum<f64> + Copy>(m: &Model, s: &State<D>) -> Result<D, SolveError> {
+        Ok(s.tails_length_nm * Self::density(m, s.torque_pn_nm))
+    }
+}

@@ -1,0 +1,18 @@
+//! Twist energy of the helices: Lp·τ_h²/(2Kt).
+use super::Term;
+use crate::error::SolveError;
+use crate::model::{Model, State};
+use num_dual::DualNum;
+
+/// Twist energy of the helices: Lp·τ_h²/(2Kt).
+pub struct HelixTwist;
+impl Term for HelixTwist {
+    const NAME: &'static str = "helix_twist";
+    fn included(_: &Model) -> bool {
+        true
+    }
+    fn value<D: DualNum<f64> + Copy>(m: &Model, s: &State<D>) -> Result<D, SolveError> {
+        let t = s.helix_torque_pn_nm;
+        Ok(s.plectoneme_length_nm * t * t / (2.0 * m.dna.twist_modulus_pn_nm2))
+    }
+}

@@ -1,0 +1,85 @@
+//! The command line's JSON, by serde: a curve's summary ([`CurveSummary`]) and its points (the library's
+//! [`Point`](crate::curve::Point) and [`Equilibrium`](crate::constructions::Equilibrium) serialize themselves).
+use super::text::points_on;
+use crate::curve::{Branch, BucklingKind, Curve, FailedPoint};
+use serde::Serialize;
+
+/// What describes one computed curve: its buckling point (the first at positive turns), its branches and ranges,
+/// its failures and notes.
+#[derive(Debug, Serialize)]
+pub struct CurveSummary<'a> {
+    /// ΔLk of the buckling point.
+    pub buckling_turns: Option<f64>,
+    /// What sets it.
+    pub buckling_kind: Option<BucklingKind>,
+    /// Extension jump there, in nm.
+    pub extension_jump_nm: Option<f64>,
+    /// Torque jump there, in pN·nm.
+    pub torque_jump_pn_nm: Option<f64>,
+    /// Torque on the plectonemic branch there, in pN·nm.
+    pub torque_plateau_pn_nm: Option<f64>,
+    /// Post-buckling slope, in nm/turn.
+    pub slope_nm_per_turn: Option<f64>,
+    /// Helix radius there, in nm.
+    pub radius_nm: Option<f64>,
+    /// Pitch angle there, in degrees.
+    pub pitch_angle_deg: Option<f64>,
+    /// Turn values of the sweep.
+    pub turn_values: usize,
+    /// Computed points.
+    pub points: usize,
+    /// Of which on the straight branch.
+    pub straight_points: usize,
+    /// Of which on the plectonemic branch.
+    pub plectoneme_points: usize,
+    /// Where the straight branch exists.
+    pub straight_range: Option<(f64, f64)>,
+    /// Where the plectonemic branch exists.
+    pub plectoneme_range: Option<(f64, f64)>,
+    /// Where the straight branch is metastable.
+    pub straight_metastable: Option<(f64, f64)>,
+    /// Where the plectonemic branch is metastable.
+    pub plectoneme_metastable: Option<(f64, f64)>,
+    /// How many points failed.
+    pub failed_points: usize,
+    /// The failed points.
+    pub failed: &'a [FailedPoint],
+    /// Remarks.
+    pub notes: &'a [String],
+}
+
+impl<'a> CurveSummary<'a> {
+    /// The summary of `curve` computed over `turn_values` turn values.
+    pub fn new(curve: &'a Curve, turn_values: usize) -> Self {
+        let b = curve.buckling.as_ref();
+        Self {
+            buckling_turns: b.map(|b| b.turns),
+            buckling_kind: b.map(|b| b.kind),
+            extension_jump_nm: b.map(|b| b.extension_jump_nm),
+            torque_jump_pn_nm: b.map(|b| b.torque_jump_pn_nm),
+            torque_plateau_pn_nm: b.map(|b| b.torque_plateau_pn_nm),
+            slope_nm_per_turn: b.map(|b| b.slope_nm_per_turn),
+            radius_nm: b.and_then(|b| b.radius_nm),
+            pitch_angle_deg: b.and_then(|b| b.pitch_angle_deg),
+            turn_values,
+            points: curve.points.len(),
+            straight_points: points_on(curve, Branch::Straight),
+            plectoneme_points: points_on(curve, Branch::Plectoneme),
+            straight_range: curve.straight_range,
+            plectoneme_range: curve.plectoneme_range,
+            straight_metastable: curve.straight_metastable,
+            plectoneme_metastable: curve.plectoneme_metastable,
+            failed_points: curve.failed.len(),
+            failed: &curve.failed,
+            notes: &curve.notes,
+        }
+    }
+
+    /// As a JSON object, to which a caller adds its own fields.
+    pub fn to_map(&self) -> serde_json::Map<String, serde_json::Value> {
+        match serde_json::to_value(self) {
+            Ok(serde_json::Value::Object(m)) => m,
+            _ => unreachable!("a struct serializes to a JSON object"),
+        }
+    }
+}

@@ -1,0 +1,90 @@
+//! The CSV table of a curve: `#` comment lines (version, the scene as TOML, the convergence report), then a
+//! header and one row per computed point, with one energy column per term (their sum is G).
+use super::text::{describe_buckling, describe_failed, fmt_opt, one_line, points_on};
+use crate::curve::{Branch, Curve};
+use crate::scene::Scene;
+use std::fmt::Write as _;
+
+/// The CSV: `#` comment lines (version, scene as TOML, convergence report), then the header and one row per
+/// computed point.
+pub fn csv_table(name: &str, file: &Scene, turn_values: usize, curve: &Curve, seconds: f64) -> String {
+    let mut s = String::new();
+    writeln!(
+        s,
+        "# plectoneme {}: rotation-extension and torque curve of scene `{name}`",
+        env!("CARGO_PKG_VERSION")
+    )
+    .ok();
+    writeln!(s, "# scene (as computed, every key written out):").ok();
+    for line in file.to_toml().lines() {
+        writeln!(s, "{}", if line.is_empty() { "#".to_string() } else { format!("# {line}") }).ok();
+    }
+    writeln!(
+        s,
+        "# points: {} ({} straight, {} plectoneme) at {} turn values; failed points: {}; {seconds:.3} s",
+        curve.points.len(),
+        points_on(curve, Branch::Straight),
+        points_on(curve, Branch::Plectoneme),
+        turn_values,
+        curve.failed.len()
+    )
+    .ok();
+    for f in &curve.failed {
+        writeln!(s, "# failed: {}", describe_failed(f)).ok();
+    }
+    match &curve.buckling {
+        Some(b) => writeln!(s, "# buckling: {}", describe_buckling(b)).ok(),
+        None => writeln!(s, "# buckling: none in the sweep").ok(),
+    };
+    let range = |r: Option<(f64, f64)>| r.map_or("nowhere".to_string(), |(a, b)| format!("turns {a} to {b}"));
+    writeln!(
+        s,
+        "# straight branch: {} (metastable: {}); plectonemic branch: {} (metastable: {})",
+        range(curve.straight_range),
+        range(curve.straight_metastable),
+        range(curve.plectoneme_range),
+        range(curve.plectoneme_metastable)
+    )
+    .ok();
+    for n in &curve.notes {
+        writeln!(s, "# note: {}", one_line(n)).ok();
+    }
+    // every term any point reports, in order of first appearance: one energy column each
+    let mut names: Vec<&str> = Vec::new();
+    for (n, _) in curve.points.iter().flat_map(|p| &p.terms) {
+        if !names.contains(&n.as_str()) {
+            names.push(n);
+        }
+    }
+    s.push_str(
+        "turns,state,extension_nm,torque_pn_nm,radius_nm,pitch_angle_deg,plectoneme_turns,plectoneme_length_nm,\
+         free_energy_pn_nm,stable,slope_nm_per_turn",
+    );
+    for n in &names {
+        write!(s, ",energy_{n}_pn_nm").ok();
+    }
+    s.push('\n');
+    for p in &curve.points {
+        write!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{}",
+            p.turns,
+            p.branch.name(),
+            p.extension_nm,
+            p.torque_pn_nm,
+            fmt_opt(p.radius_nm),
+            fmt_opt(p.pitch_angle_deg),
+            p.plectoneme_turns,
+            p.plectoneme_length_nm,
+            p.free_energy_pn_nm,
+            p.stable,
+            p.slope_nm_per_turn
+        )
+        .ok();
+        for n in &names {
+            write!(s, ",{}", fmt_opt(p.terms.iter().find(|t| t.0 == *n).map(|t| t.1))).ok();
+        }
+        s.push('\n');
+    }
+    s
+}

@@ -1,0 +1,87 @@
+//! The words and numbers of the command line's summaries and table comments.
+use crate::curve::{Branch, Buckling, BucklingKind, Curve, FailedPoint};
+use crate::scene::Scene;
+use std::fmt::Write as _;
+
+/// How many computed points lie on a branch.
+pub fn points_on(curve: &Curve, branch: Branch) -> usize {
+    curve.points.iter().filter(|p| p.branch == branch).count()
+}
+
+/// An optional number as text (empty when absent).
+pub fn fmt_opt(v: Option<f64>) -> String {
+    v.map_or(String::new(), |x| x.to_string())
+}
+
+/// A message on one line.
+pub fn one_line(s: &str) -> String {
+    s.replace(['\n', '\r'], " ")
+}
+
+/// A failed point, on one line.
+pub fn describe_failed(f: &FailedPoint) -> String {
+    format!("turns {}, {} branch: {}", f.turns, f.branch.name(), one_line(&f.reason))
+}
+
+/// The buckling kind's name, as in the JSON.
+pub fn kind_name(k: BucklingKind) -> &'static str {
+    match k {
+        BucklingKind::FreeEnergyCrossing => "free_energy_crossing",
+        BucklingKind::StabilityLimit => "stability_limit",
+        BucklingKind::Continuous => "continuous",
+    }
+}
+
+/// The buckling point, on one line.
+pub fn describe_buckling(b: &Buckling) -> String {
+    let mut s = format!(
+        "{} turns ({}): extension jump {} nm, torque jump {} pN·nm, torque plateau {} pN·nm, slope {} nm/turn",
+        b.turns,
+        kind_name(b.kind),
+        b.extension_jump_nm,
+        b.torque_jump_pn_nm,
+        b.torque_plateau_pn_nm,
+        b.slope_nm_per_turn
+    );
+    if let Some(r) = b.radius_nm {
+        write!(s, ", r = {r} nm").ok();
+    }
+    if let Some(a) = b.pitch_angle_deg {
+        write!(s, ", α = {a}°").ok();
+    }
+    s
+}
+
+/// The scene's optional terms, comma separated (`none` without any).
+pub fn terms_list(file: &Scene) -> String {
+    let names: Vec<String> = file.model.terms.iter().map(|t| t.name().to_string()).collect();
+    if names.is_empty() {
+        "none".into()
+    } else {
+        names.join(", ")
+    }
+}
+
+/// The scene's construction as written in a scene file.
+pub fn construction_name(file: &Scene) -> String {
+    serde_json::to_value(file.model.construction)
+        .ok()
+        .and_then(|v| v.as_str().map(String::from))
+        .unwrap_or_default()
+}
+
+/// A family member's value as a label with its symbol and unit (`F = 2 pN`), the value in the crate's compact
+/// form (plain for 1e-4 ≤ |v| < 1e6, scientific otherwise: 1e-300 is not 300 digits).
+pub fn family_label(key: &str, v: f64) -> String {
+    let v = crate::error::show(v);
+    match key {
+        "dna.length_nm" => format!("L = {v} nm"),
+        "dna.bend_modulus_pn_nm2" => format!("Kb = {v} pN·nm²"),
+        "dna.twist_modulus_pn_nm2" => format!("Kt = {v} pN·nm²"),
+        "conditions.force_pn" => format!("F = {v} pN"),
+        "conditions.salt_molar" => format!("salt {v} M"),
+        "conditions.temperature_k" => format!("T = {v} K"),
+        "model.plectoneme_twist_nm" => format!("P = {v} nm"),
+        _ => format!("{} = {v}", key.rsplit('.').next().unwrap_or_default()),
+    }
+}
