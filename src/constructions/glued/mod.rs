@@ -210,22 +210,42 @@ const B_MAX_CUT: f64 = 1.25;
 /// Lower bound on b (below it the loop is nearly planar and the cut's helix degenerates).
 const B_MIN_CUT: f64 = 0.02;
 
-/// A start on the glued family from the long-rod closed forms, independent of the paper's closures: the cuts
-/// of a grid over the whole family — both tangency roots at b = 0.05, 0.10, …, 1.15, 1.18, and the fold — each
-/// with [`long_rod_configuration`]; of the feasible points (m > 0, L̃1 > 2s1 + 2, inside the bounds) the one
-/// of lowest G. If fewer than three are feasible, a finer grid (b from 0.0225, step 0.01) is tried. None is a
-/// typed error naming ΔLk.
-fn family_start(problem: &FamilyProblem) -> Result<SVector<f64, 5>, SolveError> {
+/// The glued configuration at the cut s1 holding |ΔLk| = `turns`: the four constraints (tangency, link, length,
+/// loop ends) solved for (b, ℓ, m, L̃1) by Newton with an exact Jacobian from `start` (s1 fixed: the family is a
+/// curve parametrized by s1). `None` where Newton fails or the configuration is not one (m ≤ 0, or no loop
+/// left beyond the cuts, L̃1 ≤ 2s1 + 2).
+fn configuration_at_cut(model: &Model, turns: f64, s1: f64, start: [f64; 4]) -> Option<[f64; 5]> {
+    use num_dual::DualSVec64;
+    let lt = model.dna.length_nm / model.lambda_nm();
+    let f = |v: SVector<DualSVec64<4>, 4>| -> Result<SVector<DualSVec64<4>, 4>, SolveError> {
+        let u = [v[0], v[1] * ELL_SCALE, DualSVec64::from_re(s1), v[2], v[3] * lt];
+        let (cut, st) = configuration(model, u)?;
+        constraints(model, turns, &cut, &st, u[4])
+    };
+    let [b, ell, m, l1] = start;
+    let r = crate::numerics::newton(f, SVector::from([b, ell / ELL_SCALE, m, l1 / lt]), 1e-13, 30).ok()?;
+    let [b, e, m, l] = [r.x[0], r.x[1] * ELL_SCALE, r.x[2], r.x[3] * lt];
+    (m > 0.0 && l > 2.0 * s1 + 2.0 && b > B_MIN_CUT && b < B_MAX_CUT).then_some([b, e, s1, m, l])
+}
+
+/// The glued family at ΔLk sampled along s1 over both tangency roots: the cuts of a grid — both roots at
+/// b = 0.05, 0.10, …, 1.15, 1.18 and the fold (a finer grid from b = 0.0225 in steps of 0.01 when fewer than
+/// three are configurations) — each started from [`long_rod_configuration`] and solved exactly at its s1
+/// ([`configuration_at_cut`]). Returns (y = (b, ℓ/100, s1, √m, L̃1/L̃), G/(F·L)) in increasing s1; independent of
+/// the paper's closures.
+fn family_samples(problem: &FamilyProblem) -> Vec<(SVector<f64, 5>, f64)> {
     let model = problem.model;
     let lt = model.dna.length_nm / model.lambda_nm();
     let (lo, hi) = problem.bounds();
     let point = |b: f64, s1: f64| -> Option<(SVector<f64, 5>, f64)> {
         let c = Cut::new(b, ELL_HOMOCLINIC, s1).ok()?;
         let (m, l1, ell) = long_rod_configuration(model, problem.turns, &c, s1).ok()?;
-        let y = SVector::from([b, ell / ELL_SCALE, s1, m.max(0.0).sqrt(), l1 / lt]);
+        let ell = ell.clamp(-1e4, -1.0);
+        let [b, ell, s1, m, l1] = configuration_at_cut(model, problem.turns, s1, [b, ell, m.max(1e-3), l1])?;
+        let y = SVector::from([b, ell / ELL_SCALE, s1, m.sqrt(), l1 / lt]);
         let g = problem.objective(&y).ok()?;
         let inside = (0..5).all(|i| y[i] > lo[i] && y[i] < hi[i]);
-        (m > 0.0 && l1 > 2.0 * s1 + 2.0 && inside && g.is_finite()).then_some((y, g))
+        (inside && g.is_finite()).then_some((y, g))
     };
     let cuts = |bs: &[f64]| -> Vec<(f64, f64)> {
         bs.iter()
@@ -237,22 +257,24 @@ fn family_start(problem: &FamilyProblem) -> Result<SVector<f64, 5>, SolveError> 
     let grid = |bs: Vec<f64>| -> Vec<(SVector<f64, 5>, f64)> {
         cuts(&bs).into_iter().chain(fold).filter_map(|(b, s)| point(b, s)).collect()
     };
-    let mut feasible = grid((1..=23).map(|i| 0.05 * i as f64).chain([1.18]).collect());
-    if feasible.len() < 3 {
-        feasible =
+    let mut samples = grid((1..=23).map(|i| 0.05 * i as f64).chain([1.18]).collect());
+    if samples.len() < 3 {
+        samples =
             grid([0.0225, 0.025, 0.0275].into_iter().chain((3..=118).map(|i| 0.01 * i as f64)).collect());
     }
-    let best = feasible.iter().min_by(|a, b| a.1.total_cmp(&b.1)).ok_or_else(|| {
-        SolveError::Domain(DomainError::new(
-            "glued::minimize",
-            "turns",
-            problem.turns,
-            "a link some glued configuration holds at this length and force: none on the grid of cuts (both \
-             tangency roots, b in (0.02, 1.19)) has more link than the tails and the loop hold (m > 0 turns) \
-             with a loop left beyond the cuts (L1 > 2s1 + 2λ)",
-        ))
-    })?;
-    Ok(best.0)
+    samples.sort_by(|a, b| a.0[2].total_cmp(&b.0[2]));
+    samples
+}
+
+/// The glued family at |ΔLk| = `turns` sampled along s1 ([`family_samples`]): (b, ℓ, s1/λ, m, L̃1) and G in
+/// pN·nm at each sample, in increasing s1.
+pub fn family_scan(model: &Model, turns: f64) -> Vec<([f64; 5], f64)> {
+    let problem = FamilyProblem { model, turns };
+    let lt = model.dna.length_nm / model.lambda_nm();
+    family_samples(&problem)
+        .into_iter()
+        .map(|(y, g)| ([y[0], y[1] * ELL_SCALE, y[2], y[3] * y[3], y[4] * lt], g * problem.energy_scale()))
+        .collect()
 }
 
 /// Minimize G over the whole glued family at ΔLk = `turns` under the constraints (tangency eq 13, link,
@@ -273,11 +295,41 @@ pub fn minimize(
 ) -> Result<Equilibrium, SolveError> {
     let n = super::nonzero_turns("glued::minimize", turns)?;
     let problem = FamilyProblem { model, turns: n };
-    let y0 = match start {
-        Some(y) => SVector::from(y),
-        None => family_start(&problem)?,
+    // the family sampled along s1 (both roots, through the fold): the global picture the minimizer must agree
+    // with, and its start
+    let samples = family_samples(&problem);
+    let (best, best_g) = samples.iter().min_by(|a, b| a.1.total_cmp(&b.1)).copied().ok_or_else(|| {
+        SolveError::Domain(DomainError::new(
+            "glued::minimize",
+            "turns",
+            turns,
+            "a link some glued configuration holds at this length and force: none of the sampled cuts (both \
+             tangency roots, b in (0.02, 1.19)) holds it with m > 0 turns and a loop left beyond the cuts \
+             (L1 > 2s1 + 2λ)",
+        ))
+    })?;
+    // a warm start is kept only if it reaches the lowest G the samples show (else it is a local minimum)
+    let lowest = |r: &crate::numerics::SqpReport<5, 4>| r.objective <= best_g + 1e-12 * best_g.abs().max(1.0);
+    let warm = start.and_then(|y| sqp(&problem, SVector::from(y), options).ok()).filter(lowest);
+    let rep = match warm {
+        Some(r) => r,
+        None => match sqp(&problem, best, options) {
+            Ok(r) => r,
+            // the samples' lowest G at their first or last cut (in s1): G falls towards the family's edge,
+            // where the tails beyond the cut vanish (L1 → 2s1) or the loop flattens (b → 0)
+            Err(_) if [samples.first(), samples.last()].iter().flatten().any(|s| s.0 == best) => {
+                return Err(SolveError::Domain(DomainError::new(
+                    "glued::minimize",
+                    "turns",
+                    turns,
+                    "a link whose free-energy minimum lies inside the glued family: here G over the family is \
+                     lowest at its edge (the extreme sampled cut in s1), where the tails beyond the cut vanish \
+                     or the loop flattens, so the glued branch has no minimum",
+                )))
+            }
+            Err(e) => return Err(e),
+        },
     };
-    let rep = sqp(&problem, y0, options)?;
     let y = rep.x;
     let (lo, hi) = problem.bounds();
     if let Some(i) = (0..5).find(|&i| (y[i] - lo[i]).abs() < 1e-9 || (hi[i] - y[i]).abs() < 1e-9) {
