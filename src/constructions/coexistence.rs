@@ -7,7 +7,7 @@
 //! equation (corrected eq 24) r·∂f_hel/∂α − τ·cos 2α = 0; phase coexistence f_hel − τ·(κ3 + sin 2α/(2r)) = g(τ)
 //! (equal Gibbs energy per length at fixed torque); and the torque equation, in which the loop drops out since
 //! dE_loop/dτ = 2πτ·dW_loop/dτ. The library reports them from G by num-dual
-//! ([`super::euler_lagrange`]); `tests/thermal.rs` checks them against these closed forms.
+//! (`constructions::euler_lagrange`); `tests/thermal.rs` checks them against these closed forms.
 //!
 //! Negative ΔLk is the mirror image: the same state with τ and the writhe reversed.
 use super::{euler_lagrange, Construction, Equilibrium};

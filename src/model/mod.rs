@@ -308,7 +308,7 @@ impl Model {
     }
 
     /// The homoclinic loop's measures at torque τ if the model includes the loop (`None` otherwise): computed
-    /// once on a one-variable dual and lifted ([`lifted1`]).
+    /// once on a one-variable dual and lifted (the chain-rule lift of [`crate::special`]).
     pub fn homoclinic_loop_measures<D: DualNum<f64> + Copy>(
         &self,
         tau: D,

@@ -1,7 +1,7 @@
 //! Numerical algorithms, independent of the physics.
 //!
-//! * [`newton`]: damped Newton with an exact dual-number Jacobian, and a safeguarded bracketed root.
-//! * [`sqp`]: a constrained minimizer (sequential quadratic programming with the exact Lagrangian Hessian from
+//! * [`newton`](mod@newton): damped Newton with an exact dual-number Jacobian, and a safeguarded bracketed root.
+//! * [`sqp`](mod@sqp): a constrained minimizer (sequential quadratic programming with the exact Lagrangian Hessian from
 //!   num-dual, inertia correction and an ℓ1 merit line search), implemented as an argmin
 //!   [`Solver`](argmin::core::Solver).
 pub mod newton;

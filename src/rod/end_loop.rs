@@ -25,7 +25,7 @@
 //! 1e-18 the homoclinic closed forms are used (`LoopForm` records which form the loop-level quantities use).
 //!
 //! All lengths are in nm, forces in pN, moments in pN·nm; every function is generic over
-//! [`DualNum`](num_dual::DualNum), so derivatives with respect to s or to the parameters are exact.
+//! [`DualNum`], so derivatives with respect to s or to the parameters are exact.
 use crate::error::DomainError;
 use crate::special::elliptic::{e_comp, e_scd, k_comp, k_comp_ln, pi_comp, pi_scd};
 use crate::special::jacobi::jacobi_unchecked;

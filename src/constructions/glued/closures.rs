@@ -172,7 +172,7 @@ fn residuals<D: DualNum<f64> + Copy>(
 }
 
 /// Solve the glued plectoneme with a paper's closure at ΔLk with the finite loop: a start from the long-rod
-/// closure helix ([`closure_helix`]) and [`long_rod_configuration`], then Newton on all five equations with an
+/// closure helix ([`closure_helix`]) and the long-rod configuration of its cut, then Newton on all five equations with an
 /// exact dual-number Jacobian; the slope by implicit differentiation of the five equations (the link residual
 /// is the only one that depends on ΔLk, so dy/dΔLk = J⁻¹·e_link). No finite differences.
 pub fn solve(model: &Model, turns: f64, closure: GluedClosure) -> Result<Equilibrium, SolveError> {

@@ -266,7 +266,7 @@ fn family_samples(problem: &FamilyProblem) -> Vec<(SVector<f64, 5>, f64)> {
     samples
 }
 
-/// The glued family at |ΔLk| = `turns` sampled along s1 ([`family_samples`]): (b, ℓ, s1/λ, m, L̃1) and G in
+/// The glued family at |ΔLk| = `turns` sampled along s1 over both tangency roots and the fold, each sample an exact configuration at its cut: (b, ℓ, s1/λ, m, L̃1) and G in
 /// pN·nm at each sample, in increasing s1.
 pub fn family_scan(model: &Model, turns: f64) -> Vec<([f64; 5], f64)> {
     let problem = FamilyProblem { model, turns };
@@ -280,7 +280,7 @@ pub fn family_scan(model: &Model, turns: f64) -> Vec<([f64; 5], f64)> {
 /// Minimize G over the whole glued family at ΔLk = `turns` under the constraints (tangency eq 13, link,
 /// length, loop ends eq 18b), with argmin's executor running the exact-Hessian SQP of [`crate::numerics::sqp`]
 /// from `start` (scaled unknowns of a nearby minimum) or, without one, from the feasible cut of lowest G on a
-/// grid of the family ([`family_start`]: both tangency roots and the fold; not either closure's solution).
+/// sampling of the family along s1 ([`family_scan`]: both tangency roots and the fold; not either closure's solution).
 ///
 /// The result is what G says, not what the paper assumes: on the first tangency root G falls towards larger b
 /// for long rods (`docs/model.md` §3), so the minimum lies on the second root, past the fold, where the loop
