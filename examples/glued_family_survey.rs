@@ -30,7 +30,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         format!("minimum, m > 0, {root}")
                     } else {
                         plain.push(turns);
-                        format!("minimum, m → 0, {root}")
+                        "minimum, m → 0 (the plain end loop; its cut is immaterial)".to_string()
                     }
                 }
                 Err(SolveError::Domain(d)) => {

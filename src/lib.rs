@@ -58,6 +58,11 @@ pub fn minimize_free_energy(scene: &Scene, turns: f64, start: Start) -> Result<E
     setup.minimize(turns, start)
 }
 
+/// The README's code blocks, compiled and run as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
+
 /// What most programs need: `use plectoneme::prelude::*;`.
 pub mod prelude {
     pub use crate::constructions::{Construction, Equilibrium, GluedClosure};

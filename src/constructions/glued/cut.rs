@@ -82,7 +82,8 @@ pub const ELL_HOMOCLINIC: f64 = -700.0;
 
 /// The roots of the tangency function (eq 13) on s > 0 for the loop (b, ℓ = ln(z3 − 1)), in increasing s: the
 /// first (outer lobe) and, below the fold, the second; found by a scan in steps of 0.02 up to s = 12 and
-/// bisection (60 halvings). Above the fold (b > b* ≈ 1.1886) there is none.
+/// bisection (60 halvings). Above the fold (b > b* ≈ 1.1886) there is none; within about 1e-4 of b* below it the
+/// two roots lie inside one scan step and neither is found ([`fold`] gives the cut there).
 pub fn tangency_roots(b: f64, ell: f64) -> Result<Vec<f64>, SolveError> {
     let t = |s: f64| Cut::new(b, ell, s).map(|c| c.tangency());
     let mut roots = Vec::with_capacity(2);

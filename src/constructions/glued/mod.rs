@@ -237,9 +237,14 @@ fn family_samples(problem: &FamilyProblem) -> Vec<(SVector<f64, 5>, f64)> {
     let model = problem.model;
     let lt = model.dna.length_nm / model.lambda_nm();
     let (lo, hi) = problem.bounds();
-    let point = |b: f64, s1: f64| -> Option<(SVector<f64, 5>, f64)> {
+    let point = |b: f64, s1: f64, fine: bool| -> Option<(SVector<f64, 5>, f64)> {
         let c = Cut::new(b, ELL_HOMOCLINIC, s1).ok()?;
         let (m, l1, ell) = long_rod_configuration(model, problem.turns, &c, s1).ok()?;
+        // on the fine grid (narrow families: small b) only cuts whose long-rod configuration is nearly one are
+        // solved exactly, which keeps a scene without any configuration cheap
+        if fine && !(m > -0.5 && l1 > 0.0) {
+            return None;
+        }
         let ell = ell.clamp(-1e4, -1.0);
         let [b, ell, s1, m, l1] = configuration_at_cut(model, problem.turns, s1, [b, ell, m.max(1e-3), l1])?;
         let y = SVector::from([b, ell / ELL_SCALE, s1, m.sqrt(), l1 / lt]);
@@ -254,13 +259,13 @@ fn family_samples(problem: &FamilyProblem) -> Vec<(SVector<f64, 5>, f64)> {
             .collect()
     };
     let fold = fold().ok();
-    let grid = |bs: Vec<f64>| -> Vec<(SVector<f64, 5>, f64)> {
-        cuts(&bs).into_iter().chain(fold).filter_map(|(b, s)| point(b, s)).collect()
+    let grid = |bs: Vec<f64>, fine: bool| -> Vec<(SVector<f64, 5>, f64)> {
+        cuts(&bs).into_iter().chain(fold).filter_map(|(b, s)| point(b, s, fine)).collect()
     };
-    let mut samples = grid((1..=23).map(|i| 0.05 * i as f64).chain([1.18]).collect());
+    let mut samples = grid((1..=23).map(|i| 0.05 * i as f64).chain([1.18]).collect(), false);
     if samples.len() < 3 {
-        samples =
-            grid([0.0225, 0.025, 0.0275].into_iter().chain((3..=118).map(|i| 0.01 * i as f64)).collect());
+        let fine = [0.0225, 0.025, 0.0275].into_iter().chain((3..=118).map(|i| 0.01 * i as f64));
+        samples = grid(fine.collect(), true);
     }
     samples.sort_by(|a, b| a.0[2].total_cmp(&b.0[2]));
     samples
