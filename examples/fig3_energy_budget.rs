@@ -2,13 +2,13 @@
 //! DNA, pN) against its radius at pitch angle α = 50°, for salt 0.01–0.5 M: elastic (bending Kb·cos⁴α/(2r²)),
 //! entropic (confinement, eq 21 as printed) and electrostatic (Debye–Hückel, corrected to K0(2r/λ_D), with the
 //! Poisson–Boltzmann effective charge ν). L = 1250 nm, Kb = 205, Kt = 431 pN·nm², 298.15 K. Prints a table and
-//! the radius above which entropy is below 10 % of the elastic density, and writes `out/fig3.csv` and
-//! `out/fig3_energy_budget.svg` (log–log).
+//! the radius above which entropy is below 10 % of the elastic density, and writes `out/examples/fig3.csv` and
+//! `out/examples/fig3_energy_budget.svg` (log–log).
 //!
 //! Run: `cargo run --release --example fig3_energy_budget`
+use plectoneme::model::{Electrostatics, Entropy, HelixDensity, Model, Terms};
+use plectoneme::output::chart::{Chart, Series};
 use plectoneme::params::{Conditions, Dna};
-use plectoneme::plectoneme::coexistence::{ThermalScene, ThermalTerms};
-use plectoneme::plot::{Chart, Series};
 use std::fmt::Write as _;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -16,15 +16,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let alpha = 50f64.to_radians();
     let salts = [0.01, 0.05, 0.14, 0.5];
     let radii: Vec<f64> = (0..=60).map(|i| 1.05 * (20.0f64 / 1.05).powf(i as f64 / 60.0)).collect();
-    let scenes: Vec<ThermalScene> = salts
+    let scenes: Vec<Model> = salts
         .iter()
         .map(|&c| {
-            ThermalScene::new(
-                dna,
-                Conditions { salt_molar: c, ..Conditions::default() },
-                ThermalTerms::default(),
-                1.0,
-            )
+            Model::new(dna, Conditions { salt_molar: c, ..Conditions::default() }, Terms::default(), 1.0)
         })
         .collect::<Result<_, _>>()?;
     let mut csv = String::from(
@@ -46,7 +41,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         scenes
             .iter()
             .zip(salts)
-            .map(|(s, c)| format!("{c} M: ν = {:.3}, λ_D = {:.3}", s.helix.charge_per_nm, s.derived.debye_nm))
+            .map(|(s, c)| format!("{c} M: ν = {:.3}, λ_D = {:.3}", s.charge_per_nm, s.derived.debye_nm))
             .collect::<Vec<_>>()
             .join("; ")
     );
@@ -60,7 +55,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut crossover = None;
     for (i, &r) in radii.iter().enumerate() {
         let e = dna.bend_modulus_pn_nm2 * alpha.cos().powi(4) / (2.0 * r * r);
-        let s = scenes[0].helix.entropy(r, alpha)?;
+        let s = Entropy::density(&scenes[0], r, alpha)?;
         // entropy falls like r^(−2/3), elasticity like r^(−2): their ratio grows with r
         if crossover.is_none() && s >= 0.1 * e {
             crossover = Some(r);
@@ -70,7 +65,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         entropy.points.push((r, s));
         let mut row = Vec::new();
         for (k, sc) in scenes.iter().enumerate() {
-            let v = sc.helix.electrostatics(r, alpha)?;
+            let v = Electrostatics::density(sc, r, alpha)?;
             write!(csv, ",{v}")?;
             if v > 0.0 {
                 el[k].points.push((r, v));
@@ -86,8 +81,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Some(r) => println!("entropy exceeds 10 % of the elastic density from r ≈ {r:.2} nm on (it is not negligible for r > 5 nm, contrary to the paper's Fig. 3c)"),
         None => println!("entropy stays below 10 % of the elastic density up to r = 20 nm"),
     }
-    std::fs::create_dir_all("out")?;
-    std::fs::write("out/fig3.csv", csv)?;
+    std::fs::create_dir_all("out/examples")?;
+    std::fs::write("out/examples/fig3.csv", csv)?;
     let mut series = vec![elastic, entropy];
     series.extend(el);
     let chart = Chart {
@@ -99,7 +94,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         equal_aspect: false,
         series,
     };
-    std::fs::write("out/fig3_energy_budget.svg", chart.to_svg(760.0, 520.0))?;
-    println!("wrote out/fig3.csv, out/fig3_energy_budget.svg");
+    std::fs::write("out/examples/fig3_energy_budget.svg", chart.to_svg(760.0, 520.0))?;
+    println!("wrote out/examples/fig3.csv, out/examples/fig3_energy_budget.svg");
     Ok(())
 }

@@ -23,7 +23,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let kind = match glued::minimize(&model, turns, None, SqpOptions::default()) {
                 Ok(e) => {
                     iterations.push(e.iterations);
-                    let s1 = e.unknowns.iter().find(|u| u.0 == "s1_nm").map_or(0.0, |u| u.1) / model.lambda_nm();
+                    let s1 =
+                        e.unknowns.iter().find(|u| u.0 == "s1_nm").map_or(0.0, |u| u.1) / model.lambda_nm();
                     let root = if s1 > s1_fold { "second root" } else { "first root" };
                     if e.plectoneme_turns > 1e-6 {
                         plect.push(turns);
@@ -60,7 +61,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     iterations.sort();
     if let (Some(lo), Some(hi)) = (iterations.first(), iterations.last()) {
-        println!("\nSQP iterations {lo}–{hi} (median {}); {:.2} s in all", iterations[iterations.len() / 2], t0.elapsed().as_secs_f64());
+        println!(
+            "\nSQP iterations {lo}–{hi} (median {}); {:.2} s in all",
+            iterations[iterations.len() / 2],
+            t0.elapsed().as_secs_f64()
+        );
     }
     Ok(())
 }

@@ -16,15 +16,17 @@
 //! iterate there; a second table solves from a far start (the solution 5 turns away, r × 1.5, α × 0.9) by
 //! tolerance.
 //!
-//! Writes `out/speed_vs_accuracy.csv` and `out/speed_vs_accuracy_far_start.csv`.
+//! Writes `out/examples/speed_vs_accuracy.csv` and `out/examples/speed_vs_accuracy_far_start.csv`.
 //!
 //! Run: `cargo run --release --example speed_vs_accuracy`
-use plectoneme::curve::{compute, Construction, Model, Scene};
+use plectoneme::constructions::coexistence::{self, coexistence_phase, CoexistencePhase};
+use plectoneme::constructions::{Construction, Equilibrium};
+use plectoneme::curve::compute;
+use plectoneme::model::{Model, Terms};
+use plectoneme::numerics::SqpOptions;
 use plectoneme::params::{Conditions, Dna};
-use plectoneme::plectoneme::coexistence::{
-    coexistence_phase, minimize_coexistence, CoexistenceEquilibrium, Start, ThermalScene, ThermalTerms,
-};
-use plectoneme::solve::SqpOptions;
+use plectoneme::solve::Setup;
+use plectoneme::SolveError;
 use std::fmt::Write as _;
 use std::time::Instant;
 
@@ -51,10 +53,39 @@ impl StartKind {
     }
 }
 
+/// Where one coexistence solve starts: cold (the phase computed in the solve), from a precomputed phase, or
+/// warm from a solution's scaled unknowns.
+#[derive(Clone, Copy)]
+enum Start {
+    Cold,
+    Phase(CoexistencePhase),
+    Warm([f64; 5]),
+}
+
+/// The coexistence equilibrium at ΔLk = `turns` from `start`.
+fn minimize_coexistence(
+    m: &Model,
+    turns: f64,
+    start: Start,
+    opt: SqpOptions,
+) -> Result<Equilibrium, SolveError> {
+    let start = match start {
+        Start::Cold => coexistence::Start::Phase(coexistence_phase(m)?),
+        Start::Phase(ph) => coexistence::Start::Phase(ph),
+        Start::Warm(x) => coexistence::Start::Scaled(x),
+    };
+    coexistence::solve(m, turns, start, opt)
+}
+
+/// The scaled unknowns of a coexistence equilibrium, as a warm start.
+fn scaled(e: &Equilibrium) -> [f64; 5] {
+    e.x.as_slice().try_into().expect("a coexistence equilibrium has 5 unknowns")
+}
+
 struct Setting {
     name: String,
     tolerance: f64,
-    terms: ThermalTerms,
+    terms: Terms,
     start: StartKind,
     /// a term is off: the error is a model difference
     model_change: bool,
@@ -90,7 +121,7 @@ fn turns_grid() -> Vec<f64> {
 
 /// The 200-turn curve by direct equilibria along the plectonemic branch with the given start (points outside
 /// the branch are skipped, as `compute` does); returns the number of solver failures.
-fn direct_curve(sc: &ThermalScene, opt: SqpOptions, start: StartKind) -> usize {
+fn direct_curve(sc: &Model, opt: SqpOptions, start: StartKind) -> usize {
     let phase = coexistence_phase(sc).ok();
     let mut prev: Option<[f64; 5]> = None;
     let mut failed = 0;
@@ -102,7 +133,7 @@ fn direct_curve(sc: &ThermalScene, opt: SqpOptions, start: StartKind) -> usize {
             _ => Start::Cold,
         };
         match minimize_coexistence(sc, n, s, opt) {
-            Ok(e) => prev = Some(e.x),
+            Ok(e) => prev = Some(scaled(&e)),
             Err(plectoneme::SolveError::Domain(_)) => prev = None,
             Err(_) => failed += 1,
         }
@@ -112,18 +143,21 @@ fn direct_curve(sc: &ThermalScene, opt: SqpOptions, start: StartKind) -> usize {
 
 fn measure(s: &Setting) -> Result<Measured, Box<dyn std::error::Error>> {
     let opt = SqpOptions { tolerance: s.tolerance, ..SqpOptions::default() };
-    let model = Model { construction: Construction::Coexistence, terms: s.terms, ..Model::default() };
-    let scene = Scene::new(Dna::default(), Conditions::default(), model, opt)?;
-    let sc = scene.thermal;
+    let mut scene = Setup::new(
+        Model::new(Dna::default(), Conditions::default(), s.terms, 1.0)?,
+        Construction::Coexistence,
+    )?;
+    scene.solver = opt;
+    let sc = scene.model;
     let phase = coexistence_phase(&sc)?;
     let prev =
         minimize_coexistence(&sc, TURNS - CURVE_END / (CURVE_POINTS - 1) as f64, Start::Phase(phase), opt)?;
     let start = match s.start {
         StartKind::Cold => Start::Cold,
         StartKind::Phase => Start::Phase(phase),
-        StartKind::Warm => Start::Warm(prev.x),
+        StartKind::Warm => Start::Warm(scaled(&prev)),
     };
-    let e: CoexistenceEquilibrium = minimize_coexistence(&sc, TURNS, start, opt)?;
+    let e: Equilibrium = minimize_coexistence(&sc, TURNS, start, opt)?;
     let reps = if s.start == StartKind::Cold { 20 } else { 200 };
     let eq = time_min(5, reps, || minimize_coexistence(&sc, TURNS, start, opt));
     let turns = turns_grid();
@@ -147,7 +181,7 @@ fn measure(s: &Setting) -> Result<Measured, Box<dyn std::error::Error>> {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let all = ThermalTerms::default();
+    let all = Terms::default();
     let mut settings = Vec::new();
     for tol in [1e-12, 1e-10, 1e-8, 1e-6, 1e-4] {
         settings.push(Setting {
@@ -159,9 +193,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         });
     }
     for (name, terms) in [
-        ("entropy off", ThermalTerms { entropy: false, ..all }),
-        ("end loop off", ThermalTerms { end_loop: false, ..all }),
-        ("tails off", ThermalTerms { tails: false, ..all }),
+        ("entropy off", all.with("entropy", false).expect("a term")),
+        ("end loop off", all.with("end_loop", false).expect("a term")),
+        ("tails off", all.with("tails", false).expect("a term")),
     ] {
         settings.push(Setting {
             name: name.into(),
@@ -239,9 +273,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "{},{:e},{},{},{},{},{kind},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             s.name,
             s.tolerance,
-            s.terms.entropy,
-            s.terms.end_loop,
-            s.terms.tails,
+            s.terms.has("entropy"),
+            s.terms.has("end_loop"),
+            s.terms.has("tails"),
             s.start.name(),
             m.eq_us,
             m.iterations,
@@ -259,11 +293,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         )?;
         points.push((s.name.clone(), kind, m.eq_us, m.curve_ms, max_rel));
     }
-    std::fs::create_dir_all("out")?;
+    std::fs::create_dir_all("out/examples")?;
     let mut csv_far = String::from(
         "tolerance,equilibrium_us,iterations,err_extension_nm,err_torque_pn_nm,err_slope_nm_per_turn,kkt_residual\n",
     );
-    std::fs::write("out/speed_vs_accuracy.csv", csv)?;
+    std::fs::write("out/examples/speed_vs_accuracy.csv", csv)?;
     // Pareto fronts: a setting is on the front when no other is at least as fast and at least as accurate
     // (strictly better in one)
     for (label, key) in [("per equilibrium", 2usize), ("per 200-turn curve", 3usize)] {
@@ -288,10 +322,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // the tolerance matters only when the SQP needs more than one step: the phase and warm starts above are
     // within one Newton step of the solution at ΔLk = 25, so also solve from a far start (the solution at
     // ΔLk = FAR_FROM, a 5-turn continuation step, with the helix's r and α moved off the phase)
-    let sc =
-        Scene::new(Dna::default(), Conditions::default(), Model::default(), SqpOptions::default())?.thermal;
+    let sc = Setup::new(
+        Model::new(Dna::default(), Conditions::default(), Terms::default(), 1.0)?,
+        Construction::Coexistence,
+    )?
+    .model;
     let phase = coexistence_phase(&sc)?;
-    let mut far = minimize_coexistence(&sc, FAR_FROM, Start::Phase(phase), SqpOptions::default())?.x;
+    let mut far = scaled(&minimize_coexistence(&sc, FAR_FROM, Start::Phase(phase), SqpOptions::default())?);
     // and off the phase: r × 1.5, α × 0.9 (as a start from another force or salt would be)
     far[2] += 1.5f64.ln();
     far[3] *= 0.9;
@@ -330,10 +367,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             Err(err) => println!("| {tol:e} | failed: {err} |"),
         }
     }
-    std::fs::write("out/speed_vs_accuracy_far_start.csv", csv_far)?;
+    std::fs::write("out/examples/speed_vs_accuracy_far_start.csv", csv_far)?;
     println!(
         "\nOne solver method: the exact-Hessian SQP; quasi-Newton and augmented Lagrangian are not implemented."
     );
-    println!("wrote out/speed_vs_accuracy.csv, out/speed_vs_accuracy_far_start.csv");
+    println!("wrote out/examples/speed_vs_accuracy.csv, out/examples/speed_vs_accuracy_far_start.csv");
     Ok(())
 }

@@ -1,11 +1,11 @@
 //! The effective charge ν(c) of DNA: the interpolated table against the Poisson–Boltzmann values written by
 //! `scripts/gen_effective_charge.py` (`tests/data/effective_charge.csv`: the nodes;
 //! `tests/data/effective_charge_check.csv`: off-node values solved directly, not interpolated).
-use plectoneme::params::debye_length_nm;
-use plectoneme::special::BesselK;
-use plectoneme::thermal::effective_charge::{
+use plectoneme::model::effective_charge::{
     effective_charge_per_nm, RADIUS_NM, SALT_MAX_MOLAR, SALT_MIN_MOLAR, TEMPERATURE_K,
 };
+use plectoneme::params::debye_length_nm;
+use plectoneme::special::BesselK;
 
 /// Rows (salt_molar, debye_nm, nu_per_nm) of a generated CSV, '#' comment lines and the header skipped.
 fn read_table(name: &str) -> Vec<(f64, f64, f64)> {

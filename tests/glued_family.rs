@@ -24,7 +24,8 @@ fn unknown(e: &Equilibrium, name: &str) -> f64 {
 }
 
 fn model(row: &std::collections::HashMap<String, String>) -> Model {
-    let dna = Dna { length_nm: num(row, "length_nm"), bend_modulus_pn_nm2: 205.0, twist_modulus_pn_nm2: 431.0 };
+    let dna =
+        Dna { length_nm: num(row, "length_nm"), bend_modulus_pn_nm2: 205.0, twist_modulus_pn_nm2: 431.0 };
     Model::elastic(dna, num(row, "force_pn")).expect("model")
 }
 
@@ -38,7 +39,10 @@ fn model(row: &std::collections::HashMap<String, String>) -> Model {
 fn the_minimum_over_the_whole_family_equals_the_independent_reference() {
     let (b_fold, s1_fold) = glued::fold().expect("fold");
     // the fold of the homoclinic cut family, as the reference script finds it (its stdout, 40 digits)
-    assert!((b_fold - 1.1886017).abs() < 1e-6 && (s1_fold - 1.4284112).abs() < 1e-6, "fold ({b_fold}, {s1_fold})");
+    assert!(
+        (b_fold - 1.1886017).abs() < 1e-6 && (s1_fold - 1.4284112).abs() < 1e-6,
+        "fold ({b_fold}, {s1_fold})"
+    );
     for row in rows("tests/data/glued_family_reference.csv") {
         let m = model(&row);
         let turns = num(&row, "delta_lk");
@@ -49,11 +53,18 @@ fn the_minimum_over_the_whole_family_equals_the_independent_reference() {
         assert!(rel(e.free_energy_pn_nm, g) < 1e-9, "{case}: G {} vs {g}", e.free_energy_pn_nm);
         assert!(rel(e.extension_nm, num(&row, "extension_nm")) < 1e-9, "{case}: extension");
         let mm = num(&row, "m");
-        assert!((e.plectoneme_turns - mm).abs() < 1e-7 * mm.max(1.0), "{case}: m {} vs {mm}", e.plectoneme_turns);
+        assert!(
+            (e.plectoneme_turns - mm).abs() < 1e-7 * mm.max(1.0),
+            "{case}: m {} vs {mm}",
+            e.plectoneme_turns
+        );
         assert!(rel(e.torque_pn_nm, num(&row, "torque_pn_nm")) < 1e-7, "{case}: M3");
         let lt = num(&row, "link_torque_pn_nm");
         assert!(rel(e.link_torque_pn_nm, lt) < 1e-7, "{case}: dG/dΔLk/2π {} vs {lt}", e.link_torque_pn_nm);
-        assert!(e.kkt_residual < 1e-9 && e.reduced_hessian_min_eigenvalue.unwrap() > 0.0, "{case}: a minimum");
+        assert!(
+            e.kkt_residual < 1e-9 && e.reduced_hessian_min_eigenvalue.unwrap() > 0.0,
+            "{case}: a minimum"
+        );
         if row["min_kind"] == "interior" {
             // the cut (s1 is fixed by the tangency only where the helix has length: m > 0)
             assert!(rel(unknown(&e, "s1_nm"), num(&row, "s1_nm")) < 1e-7, "{case}: s1");
@@ -72,7 +83,11 @@ fn the_minimum_over_the_whole_family_equals_the_independent_reference() {
         // the straight state beside it (the reference's closed form b_s²L̃/(2kt) − L̃ where b_s < 2)
         if let Ok(gs) = row["g_straight_pn_nm"].parse::<f64>() {
             let s = straight::state(&m, turns).expect("straight state");
-            assert!(rel(s.free_energy_pn_nm, gs) < 1e-12, "{case}: straight G {} vs {gs}", s.free_energy_pn_nm);
+            assert!(
+                rel(s.free_energy_pn_nm, gs) < 1e-12,
+                "{case}: straight G {} vs {gs}",
+                s.free_energy_pn_nm
+            );
         }
         println!(
             "{case}: G = {:.10} pN·nm, m = {:.6e}, s1/λ = {:.5}, M3 = {:.6}, dG/dΔLk/2π = {:.6}, {} iterations",
@@ -96,15 +111,22 @@ fn no_configuration_of_the_independent_scan_is_below_the_minimum() {
     for row in &refs {
         let case = &row["case"];
         let e = glued::minimize(&model(row), num(row, "delta_lk"), None, SqpOptions::default()).unwrap();
-        let g: Vec<f64> = scan.iter().filter(|r| &r["case"] == case).map(|r| num(r, "free_energy_pn_nm")).collect();
+        let g: Vec<f64> =
+            scan.iter().filter(|r| &r["case"] == case).map(|r| num(r, "free_energy_pn_nm")).collect();
         assert!(g.len() >= 20, "{case}: {} scan points", g.len());
         let lowest = g.iter().cloned().fold(f64::INFINITY, f64::min);
         // (1e-9 relative: the minimum's own accuracy)
         assert!(lowest >= e.free_energy_pn_nm - 1e-9 * e.free_energy_pn_nm.abs(), "{case}: {lowest} < G_min");
-        assert!(lowest - e.free_energy_pn_nm <= 0.01 * e.free_energy_pn_nm.abs() + 1.0, "{case}: scan min {lowest}");
+        assert!(
+            lowest - e.free_energy_pn_nm <= 0.01 * e.free_energy_pn_nm.abs() + 1.0,
+            "{case}: scan min {lowest}"
+        );
         // both roots are in the reference's scan
         for root in ["first", "second"] {
-            assert!(scan.iter().any(|r| &r["case"] == case && r["root"] == root), "{case}: no {root}-root point");
+            assert!(
+                scan.iter().any(|r| &r["case"] == case && r["root"] == root),
+                "{case}: no {root}-root point"
+            );
         }
     }
 }
@@ -114,7 +136,8 @@ fn no_configuration_of_the_independent_scan_is_below_the_minimum() {
 /// it), none is below the minimum, and the samples cover both roots.
 #[test]
 fn the_library_scan_covers_both_roots_and_stays_above_the_minimum() {
-    let row = rows("tests/data/glued_family_reference.csv").into_iter().find(|r| r["case"] == "F1_L1000_dLk8.6");
+    let row =
+        rows("tests/data/glued_family_reference.csv").into_iter().find(|r| r["case"] == "F1_L1000_dLk8.6");
     let row = row.expect("the 8.6-turn case");
     let m = model(&row);
     let e = glued::minimize(&m, 8.6, None, SqpOptions::default()).unwrap();
@@ -145,9 +168,8 @@ fn the_minimum_built_centreline_does_not_pass_through_itself() {
     let half = 0.5 * (shape.loop_length_nm + shape.plectoneme_length_nm);
     let step = 0.5;
     let n = (2.0 * half / step) as usize;
-    let pts: Vec<_> = (0..=n)
-        .map(|i| shape.centreline((-half + i as f64 * step).min(half)).unwrap().0)
-        .collect();
+    let pts: Vec<_> =
+        (0..=n).map(|i| shape.centreline((-half + i as f64 * step).min(half)).unwrap().0).collect();
     for w in pts.windows(2) {
         assert!((w[1] - w[0]).norm() <= step * (1.0 + 1e-6), "a gap in the built curve");
     }
@@ -158,6 +180,9 @@ fn the_minimum_built_centreline_does_not_pass_through_itself() {
             closest = closest.min((pts[i] - pts[j]).norm());
         }
     }
-    println!("closest approach of parts > 20 nm apart along the rod: {closest:.3} nm (r = {:.3} nm)", e.radius_nm.unwrap());
+    println!(
+        "closest approach of parts > 20 nm apart along the rod: {closest:.3} nm (r = {:.3} nm)",
+        e.radius_nm.unwrap()
+    );
     assert!(closest >= 2.0, "the strands come within {closest} nm");
 }

@@ -1,6 +1,11 @@
 //! Scene files: the built-in scenes, unknown keys with their line, overrides, the sweep and the terms.
-use plectoneme::curve::Construction;
-use plectoneme::scene::{self, apply_override, load, parse, parse_document, SceneError, SceneFile, Term};
+use plectoneme::constructions::{Construction, GluedClosure};
+use plectoneme::scene::{self, apply_override, load, parse, parse_document, Scene, SceneError, TermName};
+
+/// A term of `model.terms` by its name (as a scene file writes it).
+fn term(name: &str) -> TermName {
+    TermName::try_from(name.to_string()).unwrap()
+}
 
 #[test]
 fn every_built_in_scene_parses_and_builds() {
@@ -11,7 +16,8 @@ fn every_built_in_scene_parses_and_builds() {
         assert_eq!(file.name.as_deref(), Some(*name), "the file's name is its built-in name");
         let (sc, turns) = file.build().unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(turns.len() > 100 && turns.iter().all(|t| t.is_finite()), "{name}");
-        assert_eq!(sc.model.construction, file.model.construction);
+        assert_eq!(sc.construction, file.model.construction);
+        assert_eq!(sc.glued_closure, file.model.glued_closure);
         // the scene written out parses back to itself
         assert_eq!(parse(&file.to_toml()).unwrap(), file, "{name}");
     }
@@ -29,15 +35,20 @@ fn the_default_scene_is_the_documented_one() {
         (3.0, 0.14, 298.15)
     );
     assert_eq!(f.model.construction, Construction::Coexistence);
-    assert_eq!(f.model.terms, Term::ALL);
+    assert_eq!(f.model.terms, TermName::all());
+    assert_eq!(
+        f.model.terms.iter().map(|t| t.name()).collect::<Vec<_>>(),
+        ["tails", "entropy", "electrostatics", "end_loop"]
+    );
+    assert_eq!(f.model.glued_closure, GluedClosure::FreeEnergy);
     let turns = f.sweep.turns().unwrap();
     assert_eq!((turns.len(), turns[0], turns[160]), (161, 0.0, 40.0));
     // the defaults of an empty file are the default scene, but for the name
     let empty = parse("").unwrap();
-    assert_eq!(SceneFile { name: Some("default".into()), ..empty }, f);
+    assert_eq!(Scene { name: Some("default".into()), ..empty }, f);
     // fig5a is the default scene under another name
     let g = parse(scene::builtin("fig5a").unwrap()).unwrap();
-    assert_eq!(SceneFile { name: Some("default".into()), ..g }, f);
+    assert_eq!(Scene { name: Some("default".into()), ..g }, f);
     let fig4 = parse(scene::builtin("fig4").unwrap()).unwrap();
     assert_eq!((fig4.dna.length_nm, fig4.conditions.force_pn, fig4.sweep.turns_to), (1250.0, 2.0, 30.0));
     assert_eq!(parse(scene::builtin("fig2").unwrap()).unwrap().model.construction, Construction::Glued);
@@ -203,12 +214,61 @@ fn the_sweep_is_validated() {
 #[test]
 fn terms_map_to_the_library_flags() {
     let f = parse("[model]\nterms = [\"end_loop\", \"tails\"]\n").unwrap();
-    let t = f.thermal_terms().unwrap();
-    assert!(t.tails && t.end_loop && !t.entropy && !t.electrostatics);
-    let t = parse("[model]\nterms = []\n").unwrap().thermal_terms().unwrap();
-    assert!(!(t.tails || t.entropy || t.electrostatics || t.end_loop));
-    let t = parse("").unwrap().thermal_terms().unwrap();
-    assert!(t.tails && t.entropy && t.electrostatics && t.end_loop);
+    let t = f.terms().unwrap();
+    assert!(t.has("tails") && t.has("end_loop") && !t.has("entropy") && !t.has("electrostatics"));
+    let t = parse("[model]\nterms = []\n").unwrap().terms().unwrap();
+    assert!(!(t.has("tails") || t.has("entropy") || t.has("electrostatics") || t.has("end_loop")));
+    let t = parse("").unwrap().terms().unwrap();
+    assert!(t.has("tails") && t.has("entropy") && t.has("electrostatics") && t.has("end_loop"));
+    // the terms reach the library's model
+    let (setup, _) = f.build().unwrap();
+    assert_eq!(setup.model.terms, f.terms().unwrap());
+    assert_eq!(setup.model.terms.names(), ["tails", "end_loop"]);
+}
+
+#[test]
+fn the_glued_closure_is_read_by_name() {
+    // each valid name parses and reaches the library's setup
+    for (name, want) in [
+        ("balance", GluedClosure::Balance),
+        ("variational", GluedClosure::Variational),
+        ("free_energy", GluedClosure::FreeEnergy),
+    ] {
+        let f = parse(&format!("[model]\nconstruction = \"glued\"\nglued_closure = \"{name}\"\n"))
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(f.model.glued_closure, want, "{name}");
+        let (setup, _) = f.build().unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!((setup.construction, setup.glued_closure), (Construction::Glued, want), "{name}");
+        // written out and read back
+        assert_eq!(parse(&f.to_toml()).unwrap(), f, "{name}");
+        assert!(f.to_toml().contains(&format!("glued_closure = \"{name}\"")), "{name}");
+    }
+    // the default is the minimum of G
+    assert_eq!(parse("").unwrap().model.glued_closure, GluedClosure::FreeEnergy);
+    // an unknown name is an error at its line, naming the valid ones
+    let e = parse("name = \"x\"\n[model]\nglued_closure = \"eq17\"\n").unwrap_err();
+    assert!(matches!(e, SceneError::Type { line: 3, .. }), "{e:?}");
+    let msg = e.to_string();
+    assert!(
+        msg.contains("eq17")
+            && msg.contains("`free_energy`")
+            && msg.contains("`variational`")
+            && msg.contains("`balance`"),
+        "{msg}"
+    );
+    // and by override, bare or quoted
+    let base = scene::builtin("fig2").unwrap();
+    let f = load(base, &["model.glued_closure=balance".into()]).unwrap();
+    assert_eq!(f.model.glued_closure, GluedClosure::Balance);
+    let f = load(base, &["model.glued_closure=\"variational\"".into()]).unwrap();
+    assert_eq!(f.model.glued_closure, GluedClosure::Variational);
+    match load(base, &["model.glued_closure=minimum".into()]).unwrap_err() {
+        e @ SceneError::BadOverride { .. } => {
+            let msg = e.to_string();
+            assert!(msg.contains("model.glued_closure") && msg.contains("`balance`"), "{msg}")
+        }
+        other => panic!("{other:?}"),
+    }
 }
 
 #[test]
@@ -223,8 +283,8 @@ fn overrides_set_any_key_before_deserialization() {
     assert_eq!(set(&["model.construction=\"glued\""]).unwrap().model.construction, Construction::Glued);
     assert_eq!(set(&["name=short"]).unwrap().name.as_deref(), Some("short"));
     // arrays, as TOML or as a bare comma-separated list of terms
-    assert_eq!(set(&["model.terms=[\"tails\"]"]).unwrap().model.terms, [Term::Tails]);
-    assert_eq!(set(&["model.terms=tails, end_loop"]).unwrap().model.terms, [Term::Tails, Term::EndLoop]);
+    assert_eq!(set(&["model.terms=[\"tails\"]"]).unwrap().model.terms, [term("tails")]);
+    assert_eq!(set(&["model.terms=tails, end_loop"]).unwrap().model.terms, [term("tails"), term("end_loop")]);
     assert_eq!(set(&["model.terms="]).unwrap().model.terms, []);
     // TOML's nan is a float, rejected when the scene is built
     let f = set(&["conditions.force_pn=nan"]).unwrap();

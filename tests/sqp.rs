@@ -1,7 +1,7 @@
 //! The constrained minimizer on problems with known solutions, and its failure modes.
 use nalgebra::SVector;
 use num_dual::DualNum;
-use plectoneme::solve::{minimize, ConstrainedProblem, SqpOptions};
+use plectoneme::numerics::{minimize, ConstrainedProblem, SqpOptions};
 use plectoneme::SolveError;
 
 /// min x + y on the circle x² + y² = 2: minimum (−1, −1) with λ = 1/2 (1 + 2xλ = 0); the point (1, 1) is the

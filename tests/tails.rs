@@ -1,6 +1,6 @@
 //! The Moroz–Nelson tails from one free energy: closed forms of its derivatives, limits, and the
 //! high-force expansion.
-use plectoneme::thermal::MorozNelson;
+use plectoneme::model::MorozNelson;
 use std::f64::consts::PI;
 
 const KB: f64 = 205.0;

@@ -172,7 +172,12 @@ pub(crate) fn nonzero_turns(function: &'static str, turns: f64) -> Result<f64, c
     if turns.is_finite() && turns != 0.0 {
         Ok(turns.abs())
     } else {
-        Err(crate::error::SolveError::Domain(crate::error::DomainError::new(function, "turns", turns, "finite, ≠ 0")))
+        Err(crate::error::SolveError::Domain(crate::error::DomainError::new(
+            function,
+            "turns",
+            turns,
+            "finite, ≠ 0",
+        )))
     }
 }
 

@@ -349,7 +349,9 @@ pub fn minimize(
     }
     let u = problem.unscale(&y);
     let (cut, st) = configuration(model, u)?;
-    let mut e = Equilibrium::observe(model, Construction::Glued, turns, &st, true)?
+    // m → 0 (to below 1e-12 turns) is the plain end loop: no helix to report (its cut's radius is no radius)
+    let helix = u[3] > 1e-12;
+    let mut e = Equilibrium::observe(model, Construction::Glued, turns, &st, helix)?
         .with_positive_extension("glued::minimize")?;
     e.glued_closure = Some(GluedClosure::FreeEnergy);
     let sign = turns.signum();
