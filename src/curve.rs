@@ -61,6 +61,9 @@ pub struct Point {
     /// Named residuals (KKT, constraint, Euler–Lagrange…), all ≈ 0 at an equilibrium.
     #[serde(serialize_with = "crate::constructions::named_map")]
     pub residuals: Vec<(String, f64)>,
+    /// The paper's glued closures at the state (glued construction), whichever made it: not equations of it.
+    #[serde(serialize_with = "crate::constructions::named_map")]
+    pub paper_closures: Vec<(String, f64)>,
 }
 
 /// A point that could not be computed (a solver failure, not a branch that does not exist there).
@@ -155,6 +158,7 @@ fn from_straight(s: &StraightState, setup: &Setup) -> Point {
         stable: true,
         terms: vec![(tails_term_name(setup).into(), s.free_energy_pn_nm)],
         residuals: vec![],
+        paper_closures: vec![],
     }
 }
 
@@ -184,6 +188,7 @@ fn from_equilibrium(e: &Equilibrium) -> Point {
         stable: true,
         terms: e.terms.clone(),
         residuals,
+        paper_closures: e.paper_closures.clone(),
     }
 }
 
@@ -520,6 +525,11 @@ pub fn compute(scene: &Setup, turns: &[f64], progress: &mut dyn FnMut(usize)) ->
             };
             match found {
                 Some(Ok(k)) => Some(k),
+                // the branch does not exist where the bracket needs it: no buckling point, said in a note
+                Some(Err(e)) if is_absent(&e) => {
+                    notes.push(format!("the buckling point could not be located: {e}"));
+                    None
+                }
                 Some(Err(e)) => {
                     let n = match where_ {
                         Transition::Crossing(lo, hi) => 0.5 * (lo + hi),
@@ -585,6 +595,7 @@ mod tests {
             stable: true,
             terms: vec![],
             residuals: vec![],
+            paper_closures: vec![],
         }
     }
 

@@ -203,7 +203,7 @@ fn the_default_run_writes_the_documented_csv_and_svg() {
         let want: &[&str] = if r.state == "straight" {
             &["tails"]
         } else {
-            &["tails", "helix_bending", "helix_twist", "helix_entropy", "helix_electrostatics", "end_loop"]
+            &["tails", "helix_bending", "helix_twist", "entropy", "electrostatics", "end_loop"]
         };
         assert_eq!(names, want, "turns {}", r.turns);
         let sum: f64 = r.energies.iter().map(|e| e.1).sum();

@@ -1,12 +1,20 @@
 //! Extreme scenes: a grid over force (0.05–50 pN), length (200 nm – 50 µm), salt (1 mM – 1 M) and the moduli
 //! (Kb, Kt at ±50 % of 175/411 pN·nm², one varied at a time), ~10 turn values per scene, for every
-//! construction (coexistence, marko2007, glued, straight). Each requested point must either converge with
-//! residuals within tolerance ("kkt" ≤ 1e-9, every other residual — the link constraint, the Euler–Lagrange
-//! residuals and the glued Newton residuals — ≤ 1e-8 in absolute value, "reduced_hessian_min_eigenvalue" > 0)
-//! or be listed in `Curve::failed` with its (typed, displayed) error; a branch that does not exist at a turn
-//! is simply absent. No reported number may be NaN or infinite; a `Scene::new` error must name a field; no
-//! panic (each scene runs under `catch_unwind`, the test lists every panicking input) and no hang (each scene
-//! must finish within `SCENE_TIMEOUT`).
+//! construction (coexistence, marko2007, glued, straight; the glued one with the paper's pitch closure,
+//! `GluedClosure::Variational`, which is what this grid ran before the restructuring; the glued construction
+//! with its new default closure, the minimum of G over the glued family, `GluedClosure::FreeEnergy`, runs the
+//! representative subset in a test of its own). Each requested point must either converge with residuals
+//! within tolerance ("kkt" ≤ 1e-9, every other residual — the link constraint, the Euler–Lagrange residuals
+//! and the glued closures' equations — ≤ 1e-8 in absolute value, "reduced_hessian_min_eigenvalue" > 0) or be
+//! listed in `Curve::failed` with its (typed, displayed) error; a branch that does not exist at a turn is
+//! simply absent. The paper's closures evaluated at a glued point (`Point::paper_closures`, not equations of the
+//! point unless it is their solution) need only be finite. At every
+//! coexistence point the stationarity conditions are also checked in their closed form (equal torque, radial
+//! balance, eq 24, phase coexistence, ≤ 1e-8 scaled as before the restructuring;
+//! [`closed_form_euler_lagrange`]), independently of the library's num-dual residuals. No reported number may
+//! be NaN or infinite; a `Model::new`/`Setup::new` error must name a field; no panic (each scene runs under
+//! `catch_unwind`, the test lists every panicking input) and no hang (each scene must finish within
+//! `SCENE_TIMEOUT`).
 //!
 //! Turn sweep per scene: 10 values from 0 to n_max, where n_max is the link at which the plectoneme holds
 //! 95 % of the length, ΔLk_lo + 0.95·(ΔLk_hi − ΔLk_lo) from the coexistence phase (`coexistence_phase` +
@@ -18,20 +26,55 @@
 //! (force × length) and per construction, with the number of scenes whose plectonemic branch does not exist
 //! at all ("no plectonemic branch" note: no points, not counted as failures); run with `-- --nocapture`.
 //! `cargo test --release --test extremes` runs the grid of the issue with (Kb, Kt) varied one at a time
-//! (180 scenes) and the larger grid (5 forces, 4 lengths, all 9 (Kb, Kt) pairs, 540 scenes); both run in the
-//! default suite (about 0.7 s and 1.7 s in release mode).
-use plectoneme::curve::{compute, Construction, Curve, Model, Scene};
+//! (180 scenes), the larger grid (5 forces, 4 lengths, all 9 (Kb, Kt) pairs, 540 scenes), both for the four
+//! constructions (about 8 s and 11 s in release mode, run together on 2 cores), and the 180 scenes for the
+//! glued free-energy minimum (about 1 min; 2.5 min while other builds share the 2 cores).
+use nalgebra::SVector;
+use plectoneme::constructions::coexistence::{self, branch_range, coexistence_phase};
+use plectoneme::constructions::{Construction, Equilibrium, GluedClosure};
+use plectoneme::curve::{compute, Branch, Curve};
+use plectoneme::model::{Model, Terms};
 use plectoneme::params::{Conditions, Dna};
-use plectoneme::plectoneme::coexistence::{branch_range, coexistence_phase, ThermalScene, ThermalTerms};
-use plectoneme::solve::SqpOptions;
+use plectoneme::solve::{Setup, Start};
+use plectoneme::special::BesselK;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-const CONSTRUCTIONS: [Construction; 4] =
-    [Construction::Coexistence, Construction::Marko2007, Construction::Glued, Construction::Straight];
+/// A construction and, for the glued one, its closure.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Variant {
+    construction: Construction,
+    closure: GluedClosure,
+    /// the name in the table and in messages (no spaces: the failure summary splits on whitespace)
+    name: &'static str,
+}
+
+/// The constructions this grid ran before the restructuring (the glued one with the paper's pitch closure).
+const CONSTRUCTIONS: [Variant; 4] = [
+    Variant {
+        construction: Construction::Coexistence,
+        closure: GluedClosure::FreeEnergy,
+        name: "Coexistence",
+    },
+    Variant { construction: Construction::Marko2007, closure: GluedClosure::FreeEnergy, name: "Marko2007" },
+    Variant {
+        construction: Construction::Glued,
+        closure: GluedClosure::Variational,
+        name: "Glued/variational",
+    },
+    Variant { construction: Construction::Straight, closure: GluedClosure::FreeEnergy, name: "Straight" },
+];
+
+/// The glued construction with its new default closure, the minimum of G over the glued family (its own test:
+/// it is about 10 times slower than the four above together).
+const GLUED_FREE_ENERGY: [Variant; 1] = [Variant {
+    construction: Construction::Glued,
+    closure: GluedClosure::FreeEnergy,
+    name: "Glued/free_energy",
+}];
 const SCENE_TIMEOUT: Duration = Duration::from_secs(30);
 const FIELDS: [&str; 9] = [
     "length_nm",
@@ -70,6 +113,8 @@ struct Grid {
     /// (Kb, Kt) pairs
     moduli: Vec<(f64, f64)>,
     turns_per_scene: usize,
+    /// the constructions run on every scene
+    variants: Vec<Variant>,
 }
 
 impl Grid {
@@ -124,7 +169,7 @@ impl Tally {
 /// n_max (see the module's doc) and how it was found.
 fn turn_range(inp: &Input) -> (f64, &'static str) {
     let fallback = 1.2 * inp.length_nm * 2.0 * (inp.kb * inp.force_pn).sqrt() / (2.0 * PI * inp.kt);
-    let Ok(sc) = ThermalScene::new(inp.dna(), inp.conditions(), ThermalTerms::default(), 1.0) else {
+    let Ok(sc) = Model::new(inp.dna(), inp.conditions(), Terms::default(), 1.0) else {
         return (fallback, "formula");
     };
     match coexistence_phase(&sc).and_then(|ph| branch_range(&sc, &ph)) {
@@ -135,12 +180,59 @@ fn turn_range(inp: &Input) -> (f64, &'static str) {
     }
 }
 
-fn check_curve(inp: &Input, c: Construction, curve: &Curve, t: &mut Tally) {
+/// The coexistence construction's stationarity conditions in closed form (as in tests/thermal.rs, where the
+/// hand-written gradients are checked against num-dual), at the equilibrium's unknowns q = (τ, Lp, r, α, τ_h):
+/// [(τ_h − τ)/√(KbF), (∂f_hel/∂r + τ sin 2α/(2r²))·λ/F, (r·∂f_hel/∂α − τ cos 2α)/(F·λ),
+///  (f_hel − τ(τ_h/Kt + sin 2α/(2r)) − g_tails(τ))/F], with the thermal densities' gradients written out.
+fn closed_form_euler_lagrange(m: &Model, e: &Equilibrium) -> [f64; 4] {
+    let get = |name: &str| e.unknowns.iter().find(|(n, _)| n == name).map_or(f64::NAN, |u| u.1);
+    let q: [f64; 5] = std::array::from_fn(|i| get(coexistence::UNKNOWNS[i]));
+    let (kb, kt) = (m.dna.bend_modulus_pn_nm2, m.dna.twist_modulus_pn_nm2);
+    let (f, lam) = (m.conditions.force_pn, m.lambda_nm());
+    let (tau, r, a, th) = (q[0], q[2], q[3], q[4]);
+    let (sa, ca) = a.sin_cos();
+    let (ta, s2) = (a.tan(), (2.0 * a).sin());
+    let (mut dr, mut da) = (-kb * ca.powi(4) / r.powi(3), -2.0 * kb * ca.powi(3) * sa / (r * r));
+    if m.terms.has("entropy") {
+        let s = m.entropy_coefficient * m.derived.kt_pn_nm / m.derived.bend_persistence_nm.cbrt();
+        dr += -2.0 / 3.0 * s * ((PI * ta).powf(-2.0 / 3.0) + 1.0) * r.powf(-5.0 / 3.0);
+        da += -2.0 / 3.0 * s * (PI * r).powf(-2.0 / 3.0) * ta.powf(-5.0 / 3.0) / (ca * ca);
+    }
+    if m.terms.has("electrostatics") {
+        let s = m.derived.bjerrum_nm * m.derived.kt_pn_nm * m.charge_per_nm * m.charge_per_nm;
+        let ld = m.derived.debye_nm;
+        let (Ok(k1a), Ok(k1b)) = ((2.0 * r / ld).bessel_k1(), (PI * r * ta / ld).bessel_k1()) else {
+            return [f64::NAN; 4];
+        };
+        dr += -s * (2.0 / ld * k1a + PI * ta / ld * k1b);
+        da += -s * PI * r / (ld * ca * ca) * k1b;
+    }
+    let (Ok(st), Ok(g)) = (coexistence::state(m, &SVector::from(q)), m.tails_gibbs(tau)) else {
+        return [f64::NAN; 4];
+    };
+    let Ok(fh) = m.helix_free_energy_per_length(&st) else {
+        return [f64::NAN; 4];
+    };
+    [
+        (th - tau) / m.torque_unit_pn_nm(),
+        (dr + tau * s2 / (2.0 * r * r)) * lam / f,
+        (r * da - tau * (2.0 * a).cos()) / (f * lam),
+        (fh - tau * (th / kt + s2 / (2.0 * r)) - g) / f,
+    ]
+}
+
+fn check_curve(inp: &Input, v: Variant, setup: &Setup, curve: &Curve, t: &mut Tally) {
     let tag = |n: f64| {
         format!(
-            "{c:?} F={} L={} salt={} Kb={} Kt={} turns={n}",
-            inp.force_pn, inp.length_nm, inp.salt_molar, inp.kb, inp.kt
+            "{} F={} L={} salt={} Kb={} Kt={} turns={n}",
+            v.name, inp.force_pn, inp.length_nm, inp.salt_molar, inp.kb, inp.kt
         )
+    };
+    // the coexistence phase, for solving each plectonemic point again (its unknowns, τ_h among them, are not
+    // on the curve's point) for the closed-form check
+    let prepared = match v.construction {
+        Construction::Coexistence => setup.prepare().ok(),
+        _ => None,
     };
     for note in curve.notes.iter().filter(|n| n.starts_with("no plectonemic branch")) {
         t.no_branch += 1;
@@ -166,14 +258,39 @@ fn check_curve(inp: &Input, c: Construction, curve: &Curve, t: &mut Tally) {
                 bad.push(format!("{k} = {v}"));
             }
         }
-        for (k, v) in &p.residuals {
+        for (k, r) in &p.paper_closures {
+            if !r.is_finite() {
+                bad.push(format!("paper closure {k} = {r:e}"));
+            }
+        }
+        for (k, r) in &p.residuals {
             let ok = match k.as_str() {
-                "kkt" => *v <= 1e-9,
-                "reduced_hessian_min_eigenvalue" => *v > 0.0,
-                _ => v.abs() <= 1e-8,
+                "kkt" => *r <= 1e-9,
+                "reduced_hessian_min_eigenvalue" => *r > 0.0,
+                _ => r.abs() <= 1e-8,
             };
-            if !(ok && v.is_finite()) {
-                bad.push(format!("residual {k} = {v:e}"));
+            if !(ok && r.is_finite()) {
+                bad.push(format!("residual {k} = {r:e}"));
+            }
+        }
+        if v.construction == Construction::Coexistence && p.branch == Branch::Plectoneme {
+            match prepared.map(|ph| setup.minimize(p.turns, Start::Prepared(ph))) {
+                Some(Ok(e)) => {
+                    // the same solve as the curve's (same start, deterministic): the same state
+                    if e.free_energy_pn_nm != p.free_energy_pn_nm {
+                        bad.push(format!(
+                            "re-solved G {} ≠ the curve's {}",
+                            e.free_energy_pn_nm, p.free_energy_pn_nm
+                        ));
+                    }
+                    let names = ["equal_torque", "radial_balance", "pitch_angle_eq24", "phase_coexistence"];
+                    for (k, r) in names.iter().zip(closed_form_euler_lagrange(&setup.model, &e)) {
+                        if r.is_nan() || r.abs() > 1e-8 {
+                            bad.push(format!("closed-form {k} = {r:e}"));
+                        }
+                    }
+                }
+                other => bad.push(format!("the point could not be solved again: {other:?}")),
             }
         }
         if bad.is_empty() {
@@ -211,32 +328,37 @@ fn check_curve(inp: &Input, c: Construction, curve: &Curve, t: &mut Tally) {
 }
 
 /// Every construction on one scene.
-fn run_scene(inp: &Input, turns_per_scene: usize) -> Vec<(Construction, Tally)> {
+fn run_scene(inp: &Input, turns_per_scene: usize, variants: &[Variant]) -> Vec<(Variant, Tally)> {
     let (n_max, _) = turn_range(inp);
     let turns: Vec<f64> =
         (0..turns_per_scene).map(|i| n_max * i as f64 / (turns_per_scene - 1) as f64).collect();
-    CONSTRUCTIONS
+    variants
         .iter()
-        .map(|&c| {
+        .map(|&v| {
             let mut t = Tally::default();
-            let model = Model { construction: c, ..Model::default() };
-            match Scene::new(inp.dna(), inp.conditions(), model, SqpOptions::default()) {
+            let setup = Model::new(inp.dna(), inp.conditions(), Terms::default(), 1.0)
+                .and_then(|m| Setup::new(m, v.construction))
+                .map(|mut s| {
+                    s.glued_closure = v.closure;
+                    s
+                });
+            match setup {
                 Err(e) => {
                     t.parameter_errors += 1;
                     if !FIELDS.contains(&e.field) {
                         t.violations
-                            .push(format!("{c:?} {inp:?}: ParameterError without a known field: {e}"));
+                            .push(format!("{} {inp:?}: ParameterError without a known field: {e}", v.name));
                     }
-                    t.failures.push(format!("{c:?} {inp:?}: Scene::new: {e}"));
+                    t.failures.push(format!("{} {inp:?}: Setup::new: {e}", v.name));
                 }
-                Ok(scene) => check_curve(inp, c, &compute(&scene, &turns, &mut |_| {}), &mut t),
+                Ok(setup) => check_curve(inp, v, &setup, &compute(&setup, &turns, &mut |_| {}), &mut t),
             }
-            (c, t)
+            (v, t)
         })
         .collect()
 }
 
-type SceneResult = (usize, Result<Vec<(Construction, Tally)>, String>);
+type SceneResult = (usize, Result<Vec<(Variant, Tally)>, String>);
 
 /// Runs the grid on two worker threads (each scene under `catch_unwind`), aggregates per region and
 /// construction, prints the table, and returns the per-region tallies.
@@ -250,9 +372,10 @@ fn run(grid: &Grid) -> BTreeMap<(u64, u64, usize), Tally> {
         let tx = tx.clone();
         let inputs = inputs.clone();
         let k = grid.turns_per_scene;
+        let variants = grid.variants.clone();
         handles.push(std::thread::spawn(move || {
             for (i, inp) in inputs.iter().enumerate().skip(w).step_by(workers) {
-                let r = catch_unwind(AssertUnwindSafe(|| run_scene(inp, k))).map_err(|e| {
+                let r = catch_unwind(AssertUnwindSafe(|| run_scene(inp, k, &variants))).map_err(|e| {
                     e.downcast_ref::<String>()
                         .cloned()
                         .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
@@ -274,7 +397,7 @@ fn run(grid: &Grid) -> BTreeMap<(u64, u64, usize), Tally> {
                 done[i] = true;
                 let inp = &inputs[i];
                 for (c, t) in v {
-                    let ci = CONSTRUCTIONS.iter().position(|&x| x == c).unwrap();
+                    let ci = grid.variants.iter().position(|&x| x == c).unwrap();
                     by.entry((inp.force_pn.to_bits(), inp.length_nm.to_bits(), ci)).or_default().add(&t);
                 }
             }
@@ -299,15 +422,16 @@ fn run(grid: &Grid) -> BTreeMap<(u64, u64, usize), Tally> {
     println!(
         "grid: {} scenes × {} constructions × {} turns, {:.1} s",
         inputs.len(),
-        CONSTRUCTIONS.len(),
+        grid.variants.len(),
         grid.turns_per_scene,
         started.elapsed().as_secs_f64()
     );
-    println!("| F (pN) | L (nm) | coexistence | marko2007 | glued | straight | all |");
-    println!("|---|---|---|---|---|---|---|");
+    let names: Vec<&str> = grid.variants.iter().map(|v| v.name).collect();
+    println!("| F (pN) | L (nm) | {} | all |", names.join(" | "));
+    println!("|---|---|{}---|", "---|".repeat(names.len()));
     let mut regions: BTreeMap<(u64, u64), Vec<Tally>> = BTreeMap::new();
     for (&(f, l, ci), t) in &by {
-        let e = regions.entry((f, l)).or_insert_with(|| vec![Tally::default(); CONSTRUCTIONS.len()]);
+        let e = regions.entry((f, l)).or_insert_with(|| vec![Tally::default(); grid.variants.len()]);
         e[ci] = t.clone();
     }
     let mut keys: Vec<_> = regions.keys().copied().collect();
@@ -319,7 +443,7 @@ fn run(grid: &Grid) -> BTreeMap<(u64, u64, usize), Tally> {
     let cell = |t: &Tally| {
         let nb = if t.no_branch > 0 { format!(" [{} no branch]", t.no_branch) } else { String::new() };
         let pe = if t.parameter_errors > 0 {
-            format!(" ({} Scene::new err)", t.parameter_errors)
+            format!(" ({} Setup::new err)", t.parameter_errors)
         } else {
             String::new()
         };
@@ -391,14 +515,33 @@ fn extremes_representative_subset() {
         salts: vec![0.001, 0.14, 1.0],
         moduli: moduli_subset(),
         turns_per_scene: 10,
+        variants: CONSTRUCTIONS.to_vec(),
     };
-    let by = run(&grid);
-    // the default region (3 pN, 1430 nm) converges everywhere, for every construction
-    for ci in 0..CONSTRUCTIONS.len() {
+    default_region_converges(&grid, &run(&grid));
+}
+
+/// The default region (3 pN, 1430 nm) converges everywhere, for every construction of the grid.
+fn default_region_converges(grid: &Grid, by: &BTreeMap<(u64, u64, usize), Tally>) {
+    for (ci, v) in grid.variants.iter().enumerate() {
         let t = &by[&(3.0f64.to_bits(), 1430.0f64.to_bits(), ci)];
-        assert_eq!(t.failed, 0, "{:?} at 3 pN, 1430 nm: {:?}", CONSTRUCTIONS[ci], t.failures);
-        assert!(t.converged > 0);
+        assert_eq!(t.failed, 0, "{} at 3 pN, 1430 nm: {:?}", v.name, t.failures);
+        assert!(t.converged > 0, "{} at 3 pN, 1430 nm: no converged point", v.name);
     }
+}
+
+/// The representative subset for the glued construction with its default closure (the minimum of G over the
+/// glued family, `glued::minimize`), with the same contract and the same requirement on the default region.
+#[test]
+fn extremes_glued_free_energy_subset() {
+    let grid = Grid {
+        forces: vec![0.05, 0.3, 3.0, 50.0],
+        lengths: vec![200.0, 1430.0, 50000.0],
+        salts: vec![0.001, 0.14, 1.0],
+        moduli: moduli_subset(),
+        turns_per_scene: 10,
+        variants: GLUED_FREE_ENERGY.to_vec(),
+    };
+    default_region_converges(&grid, &run(&grid));
 }
 
 #[test]
@@ -411,6 +554,7 @@ fn extremes_full_grid() {
         salts: vec![0.001, 0.14, 1.0],
         moduli: kb.iter().flat_map(|&b| kt.iter().map(move |&t| (b, t))).collect(),
         turns_per_scene: 10,
+        variants: CONSTRUCTIONS.to_vec(),
     };
     run(&grid);
 }

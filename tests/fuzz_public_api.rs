@@ -116,7 +116,7 @@ proptest! {
                         let sh = glued::shape(&model, &eq);
                         prop_assert!(sh.is_ok(), "{at}: {sh:?}");
                         let sh = sh.unwrap();
-                        let eq25 = eq.euler_lagrange.iter().find(|(n, _)| n == "pitch_angle_eq25").map(|r| r.1);
+                        let eq25 = eq.paper_closures.iter().find(|(n, _)| n == "pitch_angle_eq25").map(|r| r.1);
                         let v = [eq.free_energy_pn_nm, sh.b, eq.plectoneme_turns, eq.extension_nm,
                             eq.kkt_residual, eq.link_torque_pn_nm, eq.torque_pn_nm, eq.slope_nm_per_turn,
                             eq25.unwrap_or(f64::NAN)];

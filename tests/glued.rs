@@ -97,7 +97,7 @@ fn assert_five_equations_hold(model: &Model, e: &Equilibrium, closure: GluedClos
     };
     let res = [
         ("tangency_eq13", named(&e.closure_residuals, "tangency_eq13")),
-        (closure_name, named(&e.euler_lagrange, closure_name)),
+        (closure_name, named(&e.paper_closures, closure_name)),
         ("link (closed form)", link),
         ("length (closed form)", length),
         ("loop_ends_eq18b", named(&e.closure_residuals, "loop_ends_eq18b")),
@@ -339,7 +339,7 @@ fn free_energy_minimum_of_the_glued_family_is_the_plain_end_loop() {
     let eq = glued::minimize(&model, 4.5, None, SqpOptions::default()).unwrap();
     let sh = glued::shape(&model, &eq).unwrap();
     let (eq25, eq17) =
-        (named(&eq.euler_lagrange, "pitch_angle_eq25"), named(&eq.euler_lagrange, "balance_eq17"));
+        (named(&eq.paper_closures, "pitch_angle_eq25"), named(&eq.paper_closures, "balance_eq17"));
     println!(
         "G = {} pN nm, b = {}, m = {:e}, KKT {:e}, c {:e}, λmin {:?}, iters {} ({}); eq 25 residual {eq25:.3}, eq 17 residual {eq17:.3}; terms {:?}",
         eq.free_energy_pn_nm, sh.b, eq.plectoneme_turns, eq.kkt_residual, eq.constraint_residual,
@@ -416,14 +416,14 @@ fn assert_interior_minimum_on_the_second_root(f: f64, l: f64, dlk: f64) {
         s1,
     )
     .unwrap();
-    let eq25 = named(&eq.euler_lagrange, "pitch_angle_eq25");
+    let eq25 = named(&eq.paper_closures, "pitch_angle_eq25");
     let torque = eq.link_torque_pn_nm / eq.torque_pn_nm - 1.0;
     println!(
         "{at}: b = {:.6} (fold {b_fold:.6}), s1 = {s1:.6} λ (s1* = {s_fold:.6}, roots {roots:?}, T {t:.1e}, ∂T/∂s {dt_ds:.3e}), m = {:.6}, \
          KKT {:.1e}, c {:.1e}, λmin {:?}, it {}; eq 25 residual {eq25:.4}, eq 17 residual {:.4}, \
          dG/dΔLk/2π = {:.4} vs M3 = {:.4} pN·nm (ratio − 1 = {torque:.3}); G = {} pN·nm",
         sh.b, eq.plectoneme_turns, eq.kkt_residual, eq.constraint_residual, eq.reduced_hessian_min_eigenvalue,
-        eq.iterations, named(&eq.euler_lagrange, "balance_eq17"), eq.link_torque_pn_nm, eq.torque_pn_nm,
+        eq.iterations, named(&eq.paper_closures, "balance_eq17"), eq.link_torque_pn_nm, eq.torque_pn_nm,
         eq.free_energy_pn_nm
     );
     assert!(eq.kkt_residual <= 1e-9 && eq.constraint_residual <= 1e-12, "{at}");
@@ -655,7 +655,7 @@ fn a_rod_of_a_few_lambda_has_an_interior_minimum_that_still_fails_eq_25() {
     let model = elastic(300.0, 0.05);
     let eq = glued::minimize(&model, 1.01, None, SqpOptions::default()).unwrap();
     let sh = assert_g_is_the_closed_form(&model, &eq, "F = 0.05, L = 300, ΔLk = 1.01");
-    let eq25 = named(&eq.euler_lagrange, "pitch_angle_eq25");
+    let eq25 = named(&eq.paper_closures, "pitch_angle_eq25");
     println!(
         "m = {:e}, b = {}, s1 = {} λ, KKT {:e}, λmin {:?}, eq 25 {eq25}, dG/dΔLk/2π {} vs M3 {}",
         eq.plectoneme_turns,

@@ -73,7 +73,7 @@ fn the_minimum_over_the_whole_family_equals_the_independent_reference() {
             assert_eq!(second, row["root"] == "second", "{case}: root");
             // not a Kirchhoff equilibrium: the torque G defines is not M3, and eq 25 does not hold
             assert!((e.link_torque_pn_nm - e.torque_pn_nm).abs() > 1e-3 * e.torque_pn_nm, "{case}: torques");
-            let eq25 = e.euler_lagrange.iter().find(|r| r.0 == "pitch_angle_eq25").unwrap().1;
+            let eq25 = e.paper_closures.iter().find(|r| r.0 == "pitch_angle_eq25").unwrap().1;
             assert!(eq25.abs() > 1e-2, "{case}: eq 25 residual {eq25}");
         } else {
             assert!(e.plectoneme_turns < 1e-12, "{case}: the plain loop");
@@ -102,8 +102,8 @@ fn the_minimum_over_the_whole_family_equals_the_independent_reference() {
 }
 
 /// The reference's own scan of G along s1 (about 40 points per case over both roots, each an exact configuration
-/// at its cut) never goes below the library's minimum, and comes within 1 % of |G| + 1 pN·nm above it (the scan's
-/// spacing), so the minimum the library finds is the lowest G on the family, not a local one.
+/// at its cut) never goes below the library's minimum: the minimum the library finds is the lowest G on the
+/// family, not a local one.
 #[test]
 fn no_configuration_of_the_independent_scan_is_below_the_minimum() {
     let refs = rows("tests/data/glued_family_reference.csv");

@@ -98,12 +98,19 @@ pub struct Equilibrium {
     /// Smallest eigenvalue of the reduced Hessian of the Lagrangian (> 0: a minimum), where a minimizer ran.
     pub reduced_hessian_min_eigenvalue: Option<f64>,
     /// Euler–Lagrange residuals by name: ∂(G − 2πτ·ΔLk)/∂q over the physical unknowns q at the state's torque τ,
-    /// from G by num-dual, each relative to the larger of its two parts.
+    /// from G by num-dual, each relative to the larger of its two parts (coexistence; empty for the glued
+    /// construction, whose stationarity under its constraints is the KKT residual, and for closed forms).
     #[serde(serialize_with = "named_map")]
     pub euler_lagrange: Vec<(String, f64)>,
-    /// Other named residuals (the glued closures' equations, evaluated whichever closure was used).
+    /// The construction's other equations at the state, by name, each ≈ 0 (for the glued construction the
+    /// tangency eq 13, the loop's ends eq 18b and the closure that made it).
     #[serde(serialize_with = "named_map")]
     pub closure_residuals: Vec<(String, f64)>,
+    /// The paper's glued closures (eq 25, or eq 24 with thermal terms; eq 17) evaluated at the state, whichever
+    /// made it: diagnostics, not equations of the state (only its own closure vanishes; at the minimum of G
+    /// neither does).
+    #[serde(serialize_with = "named_map")]
+    pub paper_closures: Vec<(String, f64)>,
     /// Iterations of the solver.
     pub iterations: u64,
     /// Why the solver stopped (argmin's termination reason, or the closed form's).
@@ -160,6 +167,7 @@ impl Equilibrium {
             reduced_hessian_min_eigenvalue: None,
             euler_lagrange: Vec::new(),
             closure_residuals: Vec::new(),
+            paper_closures: Vec::new(),
             iterations: 0,
             termination: String::new(),
             x: Vec::new(),

@@ -274,8 +274,7 @@ impl Model {
     /// The helices' link density (twist plus writhe per length of DNA in the plectoneme) τ_h/Kt + sin 2α/(2r),
     /// in rad/nm.
     pub fn helix_link_density<D: DualNum<f64> + Copy>(&self, s: &State<D>) -> D {
-        s.helix_torque_pn_nm / self.dna.twist_modulus_pn_nm2
-            + (s.pitch_angle_rad * 2.0).sin() / (s.radius_nm * 2.0)
+        s.helix_torque_pn_nm / self.dna.twist_modulus_pn_nm2 + s.helix_writhe_density() * (2.0 * PI)
     }
 
     /// Total link of a state (turns): tails, helices (twist and writhe) and loop writhe.

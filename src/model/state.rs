@@ -40,9 +40,14 @@ pub struct State<D> {
 }
 
 impl<D: DualNum<f64> + Copy> State<D> {
+    /// Writhe of the helices per length of DNA in them, sin 2α/(4πr) (per nm).
+    pub fn helix_writhe_density(&self) -> D {
+        (self.pitch_angle_rad * 2.0).sin() / (self.radius_nm * (4.0 * PI))
+    }
+
     /// Writhe of the plectoneme, Lp·sin 2α/(4πr) = 2m·sin α.
     pub fn plectoneme_writhe(&self) -> D {
-        self.plectoneme_length_nm * (self.pitch_angle_rad * 2.0).sin() / (self.radius_nm * (4.0 * PI))
+        self.plectoneme_length_nm * self.helix_writhe_density()
     }
 
     /// Turns per helix m = Lp·cos α/(4πr).

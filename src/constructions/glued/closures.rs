@@ -74,6 +74,15 @@ fn residual_scaled<D: DualNum<f64> + Copy>(
     }
 }
 
+/// The name of a closure's equation in reports.
+fn closure_name(model: &Model, closure: GluedClosure) -> &'static str {
+    match closure {
+        GluedClosure::Balance => "balance_eq17",
+        _ if has_thermal_helix(model) => "pitch_angle_eq24",
+        _ => "pitch_angle_eq25",
+    }
+}
+
 pub(crate) fn has_thermal_helix(model: &Model) -> bool {
     Entropy::included(model) || Electrostatics::included(model)
 }
@@ -239,7 +248,8 @@ pub fn solve(model: &Model, turns: f64, closure: GluedClosure) -> Result<Equilib
         &y,
     )?;
     e.link_torque_pn_nm = turns.signum() * dg.dot(&dy) / (2.0 * std::f64::consts::PI);
-    report(model, &mut e, &cut, u)?;
+    report(model, &mut e, &cut, u, true)?;
+    e.closure_residuals.push((closure_name(model, closure).to_string(), residual(model, closure, &cut)?));
     e.constraint_residual = rep.residual;
     e.iterations = rep.iterations as u64;
     e.termination = format!("Newton on the five glued equations: ‖residual‖∞ = {:e}", rep.residual);
@@ -284,12 +294,9 @@ pub fn homoclinic(model: &Model, h: &ClosureHelix, turns: f64) -> Result<Equilib
     e.link_torque_pn_nm = turns.signum() * dg / dk / (2.0 * std::f64::consts::PI);
     let cut = Cut::new(h.b, ELL_HOMOCLINIC, h.s1_nm / model.lambda_nm())?;
     let l1 = (model.dna.length_nm - lp) / model.lambda_nm();
-    report(
-        model,
-        &mut e,
-        &cut,
-        [h.b, ELL_HOMOCLINIC, h.s1_nm / model.lambda_nm(), st.plectoneme_turns(), l1],
-    )?;
+    let u = [h.b, ELL_HOMOCLINIC, h.s1_nm / model.lambda_nm(), st.plectoneme_turns(), l1];
+    report(model, &mut e, &cut, u, false)?;
+    e.closure_residuals.push((closure_name(model, h.closure).to_string(), residual(model, h.closure, &cut)?));
     e.closure_residuals.push(("link".to_string(), model.link(&st)? - n));
     e.termination = "closed form: Lp from the link on the closure's helix".into();
     Ok(e)

@@ -318,7 +318,9 @@ pub fn minimize(
     let warm = start.and_then(|y| sqp(&problem, SVector::from(y), options).ok()).filter(lowest);
     let rep = match warm {
         Some(r) => r,
-        None => match sqp(&problem, best, options) {
+        // from the coarse samples the minimizer can need a few hundred iterations (m of tens of turns, or the
+        // minimum far along s1 from the nearest sample): at least 1000 are allowed on this path
+        None => match sqp(&problem, best, SqpOptions { max_iterations: options.max_iterations.max(1000), ..options }) {
             Ok(r) => r,
             // the samples' lowest G at their first or last cut (in s1): G falls towards the family's edge,
             // where the tails beyond the cut vanish (L1 → 2s1) or the loop flattens (b → 0)
@@ -366,7 +368,7 @@ pub fn minimize(
     e.slope_nm_per_turn = sign * dz.dot(&dy);
     // L = G/(F·L) + μ·(link − ΔLk) + …, so dG/dΔLk = −μ_link·F·L
     e.link_torque_pn_nm = -sign * rep.multipliers[1] * problem.energy_scale() / (2.0 * PI);
-    report(model, &mut e, &cut, u)?;
+    report(model, &mut e, &cut, u, true)?;
     e.kkt_residual = rep.kkt_residual;
     e.constraint_residual = rep.constraint_residual;
     e.reduced_hessian_min_eigenvalue = Some(rep.reduced_hessian_min_eigenvalue);
@@ -376,13 +378,14 @@ pub fn minimize(
     Ok(e)
 }
 
-/// Fill the glued unknowns (physical units) and the closures' residuals of a configuration u = (b, ℓ, s1, m,
-/// L̃1) into `e`.
+/// Fill the glued unknowns (physical units), the equations of the state and the paper's closures at a
+/// configuration u = (b, ℓ, s1, m, L̃1) into `e` (`finite_loop`: the loop's ends are an equation of it).
 pub(crate) fn report(
     model: &Model,
     e: &mut Equilibrium,
     cut: &Cut<f64>,
     u: [f64; 5],
+    finite_loop: bool,
 ) -> Result<(), SolveError> {
     let lam = model.lambda_nm();
     let [b, ell, s1, m, l1] = u;
@@ -395,17 +398,19 @@ pub(crate) fn report(
         l1 * lam,
     ];
     e.unknowns = UNKNOWNS.iter().zip(values).map(|(n, v)| (n.to_string(), v)).collect();
+    // the equations of this state (≈ 0): the tangency, the loop's ends (a finite loop), the closure that made it
+    let lt = model.dna.length_nm / lam;
+    e.closure_residuals = vec![("tangency_eq13".to_string(), cut.tangency())];
+    if finite_loop {
+        let h = cut.end_loop.half_length_nm().unwrap_or(f64::INFINITY);
+        e.closure_residuals.push(("loop_ends_eq18b".to_string(), (0.5 * l1 - h) / lt));
+    }
+    // the paper's closures at this state, whichever made it (only that one vanishes)
     let pitch = if closures::has_thermal_helix(model) { "pitch_angle_eq24" } else { "pitch_angle_eq25" };
-    e.euler_lagrange = vec![
+    e.paper_closures = vec![
         (pitch.to_string(), closures::residual(model, GluedClosure::Variational, cut)?),
         ("balance_eq17".to_string(), closures::residual(model, GluedClosure::Balance, cut)?),
     ];
-    let lt = model.dna.length_nm / lam;
-    e.closure_residuals = vec![("tangency_eq13".to_string(), cut.tangency())];
-    // (a homoclinic loop has no ends)
-    if let Some(h) = cut.end_loop.half_length_nm() {
-        e.closure_residuals.push(("loop_ends_eq18b".to_string(), (0.5 * l1 - h) / lt));
-    }
     if !e.unknowns.iter().all(|(_, v)| v.is_finite()) || !e.free_energy_pn_nm.is_finite() {
         return Err(SolveError::Domain(DomainError::new(
             "glued",

@@ -2,16 +2,17 @@
 //! L_t·(τ²/(2Kt) − F).
 use super::Term;
 use crate::error::SolveError;
-use crate::model::{Model, State, Tails};
+use crate::model::{HelixTwist, Model, State, Tails};
 use num_dual::DualNum;
 
 /// Straight elastic tails: L_t·(τ²/(2Kt) − F).
 pub struct ElasticTails;
 
 impl ElasticTails {
-    /// Free energy per length at fixed link, τ²/(2Kt) − F, in pN.
+    /// Free energy per length at fixed link, τ²/(2Kt) − F (the twist energy density of [`HelixTwist`] and the force
+    /// work), in pN.
     pub fn density<D: DualNum<f64> + Copy>(m: &Model, tau: D) -> D {
-        tau * tau / (2.0 * m.dna.twist_modulus_pn_nm2) - m.conditions.force_pn
+        HelixTwist::density(m, tau) - m.conditions.force_pn
     }
 }
 

@@ -6,13 +6,20 @@ use num_dual::DualNum;
 
 /// Twist energy of the helices: Lp·τ_h²/(2Kt).
 pub struct HelixTwist;
+
+impl HelixTwist {
+    /// The twist energy per length of DNA at twist moment τ, τ²/(2Kt), in pN.
+    pub fn density<D: DualNum<f64> + Copy>(m: &Model, tau: D) -> D {
+        tau * tau / (2.0 * m.dna.twist_modulus_pn_nm2)
+    }
+}
+
 impl Term for HelixTwist {
     const NAME: &'static str = "helix_twist";
     fn included(_: &Model) -> bool {
         true
     }
     fn value<D: DualNum<f64> + Copy>(m: &Model, s: &State<D>) -> Result<D, SolveError> {
-        let t = s.helix_torque_pn_nm;
-        Ok(s.plectoneme_length_nm * t * t / (2.0 * m.dna.twist_modulus_pn_nm2))
+        Ok(s.plectoneme_length_nm * Self::density(m, s.helix_torque_pn_nm))
     }
 }
