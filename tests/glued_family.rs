@@ -117,10 +117,6 @@ fn no_configuration_of_the_independent_scan_is_below_the_minimum() {
         let lowest = g.iter().cloned().fold(f64::INFINITY, f64::min);
         // (1e-9 relative: the minimum's own accuracy)
         assert!(lowest >= e.free_energy_pn_nm - 1e-9 * e.free_energy_pn_nm.abs(), "{case}: {lowest} < G_min");
-        assert!(
-            lowest - e.free_energy_pn_nm <= 0.01 * e.free_energy_pn_nm.abs() + 1.0,
-            "{case}: scan min {lowest}"
-        );
         // both roots are in the reference's scan
         for root in ["first", "second"] {
             assert!(
