@@ -228,7 +228,7 @@ pub fn debye_length_nm(salt_molar: f64, temperature_k: f64) -> f64 {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Derived {
     /// Thermal energy kT = k_B·T, in pN·nm.
-    pub kt_pn_nm: f64,
+    pub thermal_energy_pn_nm: f64,
     /// Force length λ = √(K_b/F), in nm (K_b in pN·nm², F in pN).
     pub lambda_nm: f64,
     /// Bending persistence length A = K_b/kT, in nm.
@@ -251,7 +251,7 @@ impl Derived {
         let t = conditions.temperature_k;
         let kt = thermal_energy_pn_nm(t);
         Ok(Self {
-            kt_pn_nm: kt,
+            thermal_energy_pn_nm: kt,
             lambda_nm: (dna.bend_modulus_pn_nm2 / conditions.force_pn).sqrt(),
             bend_persistence_nm: dna.bend_modulus_pn_nm2 / kt,
             twist_persistence_nm: dna.twist_modulus_pn_nm2 / kt,

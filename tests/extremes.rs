@@ -194,12 +194,12 @@ fn closed_form_euler_lagrange(m: &Model, e: &Equilibrium) -> [f64; 4] {
     let (ta, s2) = (a.tan(), (2.0 * a).sin());
     let (mut dr, mut da) = (-kb * ca.powi(4) / r.powi(3), -2.0 * kb * ca.powi(3) * sa / (r * r));
     if m.terms.has("entropy") {
-        let s = m.entropy_coefficient * m.derived.kt_pn_nm / m.derived.bend_persistence_nm.cbrt();
+        let s = m.entropy_coefficient * m.derived.thermal_energy_pn_nm / m.derived.bend_persistence_nm.cbrt();
         dr += -2.0 / 3.0 * s * ((PI * ta).powf(-2.0 / 3.0) + 1.0) * r.powf(-5.0 / 3.0);
         da += -2.0 / 3.0 * s * (PI * r).powf(-2.0 / 3.0) * ta.powf(-5.0 / 3.0) / (ca * ca);
     }
     if m.terms.has("electrostatics") {
-        let s = m.derived.bjerrum_nm * m.derived.kt_pn_nm * m.charge_per_nm * m.charge_per_nm;
+        let s = m.derived.bjerrum_nm * m.derived.thermal_energy_pn_nm * m.charge_per_nm * m.charge_per_nm;
         let ld = m.derived.debye_nm;
         let (Ok(k1a), Ok(k1b)) = ((2.0 * r / ld).bessel_k1(), (PI * r * ta / ld).bessel_k1()) else {
             return [f64::NAN; 4];

@@ -84,7 +84,7 @@ proptest! {
 
     #[test]
     fn tails_return_values_or_typed_errors(kb in any_f64(), kt in any_f64(), kt_th in any_f64(), f in any_f64(), tau in any_f64()) {
-        let m = MorozNelson { kb_pn_nm2: kb, kt_pn_nm2: kt, kt_thermal_pn_nm: kt_th };
+        let m = MorozNelson { bend_modulus_pn_nm2: kb, twist_modulus_pn_nm2: kt, thermal_energy_pn_nm: kt_th };
         if let Ok(z) = m.extension_per_length(f, tau) {
             // non-physical moduli may give inf, never NaN
             prop_assert!(!z.is_nan());

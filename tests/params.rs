@@ -168,7 +168,7 @@ fn thermal_energy_is_the_exact_product() {
     // The same through SI units.
     assert!(rel_err(kt, 1.380649e-23 * 298.15 / 1e-21) < 1e-15);
     let d = Derived::new(&Dna::default(), &Conditions::default()).unwrap();
-    assert_eq!(d.kt_pn_nm, kt);
+    assert_eq!(d.thermal_energy_pn_nm, kt);
 }
 
 #[test]

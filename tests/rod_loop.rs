@@ -166,8 +166,8 @@ fn bad_input_is_a_typed_error_naming_the_argument() {
     let cases: [(f64, f64, f64, f64, &str); 9] = [
         (f64::NAN, KB, ok, 0.1, "force_pn"),
         (-1.0, KB, ok, 0.1, "force_pn"),
-        (F, 0.0, ok, 0.1, "kb_pn_nm2"),
-        (F, f64::INFINITY, ok, 0.1, "kb_pn_nm2"),
+        (F, 0.0, ok, 0.1, "bend_modulus_pn_nm2"),
+        (F, f64::INFINITY, ok, 0.1, "bend_modulus_pn_nm2"),
         (F, KB, f64::NAN, 0.1, "m3_pn_nm"),
         (F, KB, 0.0, 0.1, "m3_pn_nm"),
         (F, KB, m3(2.5), 0.0, "m3_pn_nm"),

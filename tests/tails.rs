@@ -7,7 +7,7 @@ const KB: f64 = 205.0;
 const KT: f64 = 431.0;
 
 fn mn(kt_thermal: f64) -> MorozNelson {
-    MorozNelson { kb_pn_nm2: KB, kt_pn_nm2: KT, kt_thermal_pn_nm: kt_thermal }
+    MorozNelson { bend_modulus_pn_nm2: KB, twist_modulus_pn_nm2: KT, thermal_energy_pn_nm: kt_thermal }
 }
 
 #[test]

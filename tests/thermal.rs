@@ -50,11 +50,11 @@ fn unknown(e: &Equilibrium, name: &str) -> f64 {
 // ---- the independent closed forms -------------------------------------------------------------------------
 
 fn entropy_scale(m: &Model) -> f64 {
-    m.entropy_coefficient * m.derived.kt_pn_nm / m.derived.bend_persistence_nm.cbrt()
+    m.entropy_coefficient * m.derived.thermal_energy_pn_nm / m.derived.bend_persistence_nm.cbrt()
 }
 
 fn electrostatic_scale(m: &Model) -> f64 {
-    m.derived.bjerrum_nm * m.derived.kt_pn_nm * m.charge_per_nm * m.charge_per_nm
+    m.derived.bjerrum_nm * m.derived.thermal_energy_pn_nm * m.charge_per_nm * m.charge_per_nm
 }
 
 /// (∂f_ent/∂r, ∂f_ent/∂α) of f_ent = c·kT/A^{1/3}·[(π r tan α)^{−2/3} + r^{−2/3}], closed form (pN/nm, pN/rad).
@@ -390,7 +390,7 @@ fn marko_slope_is_independent_of_length_and_of_where_the_turns_start() {
             assert!((st.slope_nm_per_turn / s - 1.0).abs() < 1e-12, "L = {l}");
         }
         // the plateau torque: the phases' Gibbs energies are equal, g(τ*) = −τ*²/(2kT·P)
-        let kp = sc.derived.kt_pn_nm * 24.0;
+        let kp = sc.derived.thermal_energy_pn_nm * 24.0;
         let g = sc.tails_gibbs(p.torque_pn_nm).unwrap();
         assert!((g + p.torque_pn_nm.powi(2) / (2.0 * kp)).abs() < 1e-12 * g.abs());
     }
@@ -471,7 +471,11 @@ fn zero_temperature_limit_of_the_tails_term() {
     // As kT → 0 (T is bounded below by 250 K in Conditions, so the limit is taken on MorozNelson directly):
     // fixed-link free energy → −F + τ²/(2Kt), extension → 1, link density → τ/Kt; deviations O(kT) ≈ 1e-10 at
     // kT = 1e-10 pN·nm.
-    let m = plectoneme::model::MorozNelson { kb_pn_nm2: 175.0, kt_pn_nm2: 411.0, kt_thermal_pn_nm: 1e-10 };
+    let m = plectoneme::model::MorozNelson {
+        bend_modulus_pn_nm2: 175.0,
+        twist_modulus_pn_nm2: 411.0,
+        thermal_energy_pn_nm: 1e-10,
+    };
     let (f, tau) = (3.0, 20.0);
     let fl = m.fixed_link_free_energy_per_length(f, tau).unwrap();
     assert!((fl - (-f + tau * tau / (2.0 * 411.0))).abs() < 1e-9);
@@ -507,7 +511,7 @@ fn straight_state_torque_agrees_with_the_moroz_nelson_high_force_form() {
     for f in [5.0, 20.0] {
         let sc = model(Dna::default(), f, Terms::default());
         let (kb, kt, l) = (175.0, 411.0, 1430.0);
-        let kth = sc.derived.kt_pn_nm;
+        let kth = sc.derived.thermal_energy_pn_nm;
         let n = 10.0;
         let tau = straight::state(&sc, n).unwrap().torque_pn_nm;
         let tau26 = 2.0 * PI * n / (l / kt + l * kth / (4.0 * kb * (kb * f).sqrt()));

@@ -64,7 +64,7 @@ pub fn plateau(sc: &Model, plectoneme_twist_nm: f64) -> Result<MarkoPlateau, Sol
             "[1e-3, 1e5] nm",
         )));
     }
-    let kp = sc.derived.kt_pn_nm * plectoneme_twist_nm; // kT·P in pN·nm²
+    let kp = sc.derived.thermal_energy_pn_nm * plectoneme_twist_nm; // kT·P in pN·nm²
     let d = |t: f64| first_derivative(|v| Ok::<_, SolveError>(sc.tails_gibbs(v)? + v * v / (2.0 * kp)), t);
     let tmax = sc.max_torque_pn_nm() * (1.0 - 1e-12);
     if d(tmax)?.0 <= 0.0 {
@@ -118,7 +118,7 @@ pub fn state(
             "|ΔLk| between L·ω_s/2π and L·ω_p/2π (the two-phase plateau)",
         )));
     }
-    let kp = sc.derived.kt_pn_nm * plectoneme_twist_nm;
+    let kp = sc.derived.thermal_energy_pn_nm * plectoneme_twist_nm;
     let t = p.torque_pn_nm;
     let (g_tails, g_plectoneme) =
         ((1.0 - x) * l * sc.tails_free_energy(t)?, x * l * kp * p.plectoneme_link_density.powi(2) / 2.0);

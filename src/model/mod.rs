@@ -135,9 +135,9 @@ impl Model {
             0.0
         };
         let moroz_nelson = MorozNelson {
-            kb_pn_nm2: dna.bend_modulus_pn_nm2,
-            kt_pn_nm2: dna.twist_modulus_pn_nm2,
-            kt_thermal_pn_nm: derived.kt_pn_nm,
+            bend_modulus_pn_nm2: dna.bend_modulus_pn_nm2,
+            twist_modulus_pn_nm2: dna.twist_modulus_pn_nm2,
+            thermal_energy_pn_nm: derived.thermal_energy_pn_nm,
         };
         let model =
             Self { dna, conditions, derived, terms, entropy_coefficient, charge_per_nm, moroz_nelson };

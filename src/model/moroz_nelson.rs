@@ -18,18 +18,18 @@ use num_dual::{first_derivative, DualNum};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MorozNelson {
     /// Bending modulus Kb in pN·nm².
-    pub kb_pn_nm2: f64,
+    pub bend_modulus_pn_nm2: f64,
     /// Twist modulus Kt in pN·nm².
-    pub kt_pn_nm2: f64,
+    pub twist_modulus_pn_nm2: f64,
     /// Thermal energy kT in pN·nm.
-    pub kt_thermal_pn_nm: f64,
+    pub thermal_energy_pn_nm: f64,
 }
 
 impl MorozNelson {
     /// K_s² = (Kb·F − τ²/4)/kT² − 1/32 (must be positive: below the fluctuating rod's buckling torque).
     fn ks2<D: DualNum<f64> + Copy>(&self, force_pn: D, torque_pn_nm: D) -> D {
-        let kt2 = self.kt_thermal_pn_nm * self.kt_thermal_pn_nm;
-        (force_pn * self.kb_pn_nm2 - torque_pn_nm * torque_pn_nm * 0.25) / kt2 - 1.0 / 32.0
+        let kt2 = self.thermal_energy_pn_nm * self.thermal_energy_pn_nm;
+        (force_pn * self.bend_modulus_pn_nm2 - torque_pn_nm * torque_pn_nm * 0.25) / kt2 - 1.0 / 32.0
     }
 
     /// The free energy per unit length g(F, τ) in pN (pN·nm per nm), generic over the dual type.
@@ -39,9 +39,9 @@ impl MorozNelson {
         torque_pn_nm: D,
     ) -> Result<D, DomainError> {
         for (name, v) in [
-            ("kb_pn_nm2", self.kb_pn_nm2),
-            ("kt_pn_nm2", self.kt_pn_nm2),
-            ("kt_thermal_pn_nm", self.kt_thermal_pn_nm),
+            ("bend_modulus_pn_nm2", self.bend_modulus_pn_nm2),
+            ("twist_modulus_pn_nm2", self.twist_modulus_pn_nm2),
+            ("thermal_energy_pn_nm", self.thermal_energy_pn_nm),
         ] {
             if !(v > 1e-100 && v < 1e100) {
                 return Err(DomainError::new("MorozNelson", name, v, "[1e-100, 1e100]"));
@@ -64,9 +64,9 @@ impl MorozNelson {
                 "|τ| < 2·√(Kb·F − kT²/32) (the fluctuating rod's buckling torque)",
             ));
         }
-        let kt2 = self.kt_thermal_pn_nm * self.kt_thermal_pn_nm;
-        Ok(-force_pn - torque_pn_nm * torque_pn_nm / (2.0 * self.kt_pn_nm2)
-            + (ks2.sqrt() - 0.25) * (kt2 / self.kb_pn_nm2))
+        let kt2 = self.thermal_energy_pn_nm * self.thermal_energy_pn_nm;
+        Ok(-force_pn - torque_pn_nm * torque_pn_nm / (2.0 * self.twist_modulus_pn_nm2)
+            + (ks2.sqrt() - 0.25) * (kt2 / self.bend_modulus_pn_nm2))
     }
 
     /// K_s = √((Kb·F − τ²/4)/kT² − 1/32), validated through [`Self::free_energy_per_length`]'s domain.
@@ -93,7 +93,7 @@ impl MorozNelson {
         torque_pn_nm: D,
     ) -> Result<D, DomainError> {
         let ks = self.ks(force_pn, torque_pn_nm)?;
-        Ok(torque_pn_nm * ((ks * (4.0 * self.kb_pn_nm2)).recip() + 1.0 / self.kt_pn_nm2))
+        Ok(torque_pn_nm * ((ks * (4.0 * self.bend_modulus_pn_nm2)).recip() + 1.0 / self.twist_modulus_pn_nm2))
     }
 
     /// Free energy per unit length at fixed force and fixed link, f = g + τ·ω (the Legendre transform of g from
@@ -111,8 +111,8 @@ impl MorozNelson {
     /// K_s = 1/2 and the extension ζ = 1 − 1/(2K_s) reaches 0; beyond it the Moroz–Nelson form (an expansion in
     /// 1/K) would give a negative extension. NaN-free (0 when Kb·F < 9kT²/32).
     pub fn max_torque_pn_nm(&self, force_pn: f64) -> f64 {
-        let kt2 = self.kt_thermal_pn_nm * self.kt_thermal_pn_nm;
-        2.0 * (self.kb_pn_nm2 * force_pn - 9.0 * kt2 / 32.0).max(0.0).sqrt()
+        let kt2 = self.thermal_energy_pn_nm * self.thermal_energy_pn_nm;
+        2.0 * (self.bend_modulus_pn_nm2 * force_pn - 9.0 * kt2 / 32.0).max(0.0).sqrt()
     }
 
     /// Extension per unit length ζ = −∂g/∂F (dimensionless), exact through a dual number.

@@ -120,40 +120,45 @@ impl<D: DualNum<f64> + Copy> EndLoop<D> {
     /// (the complementary form of z3; 0 gives the homoclinic loop, below 1e-300 it is treated as 0). Then
     /// z1 = b²/(1 + z3) − 1, which must lie in (−1, 1): 1e-6 ≤ |b| < √(2(1 + z3)) (|b| → 0 is the planar
     /// elastica, excluded; |b| → √(2(1+z3)) the straight rod). F and Kb in [1e-100, 1e100].
-    pub fn new(force_pn: D, kb_pn_nm2: D, m3_pn_nm: D, z3_minus_1: D) -> Result<Self, DomainError> {
-        Self::new_with_ln("EndLoop::new", force_pn, kb_pn_nm2, m3_pn_nm, z3_minus_1, None)
+    pub fn new(force_pn: D, bend_modulus_pn_nm2: D, m3_pn_nm: D, z3_minus_1: D) -> Result<Self, DomainError> {
+        Self::new_with_ln("EndLoop::new", force_pn, bend_modulus_pn_nm2, m3_pn_nm, z3_minus_1, None)
     }
 
     /// The same loop from ℓ = ln(z3 − 1) ≤ ln 1e6 (−∞ < ℓ; below ln 1e-300 it is the homoclinic loop). Use it
     /// for dual numbers in ℓ: K(m) is then formed from ℓ itself, so its derivatives stay exact for long rods
     /// (z3 − 1 = e^ℓ below 1e-154, where squaring the derivative parts of z3 − 1 underflows).
-    pub fn with_ln_z3_minus_1(force_pn: D, kb_pn_nm2: D, m3_pn_nm: D, ell: D) -> Result<Self, DomainError> {
+    pub fn with_ln_z3_minus_1(
+        force_pn: D,
+        bend_modulus_pn_nm2: D,
+        m3_pn_nm: D,
+        ell: D,
+    ) -> Result<Self, DomainError> {
         const F: &str = "EndLoop::with_ln_z3_minus_1";
         if ell.re().is_nan() || ell.re() > MAX_Z3_MINUS_1.ln() {
             return Err(DomainError::new(F, "ell", ell.re(), "ln(z3 − 1) ≤ ln 1e6 (not NaN)"));
         }
-        Self::new_with_ln(F, force_pn, kb_pn_nm2, m3_pn_nm, ell.exp(), Some(ell))
+        Self::new_with_ln(F, force_pn, bend_modulus_pn_nm2, m3_pn_nm, ell.exp(), Some(ell))
     }
 
     fn new_with_ln(
         f_name: &'static str,
         force_pn: D,
-        kb_pn_nm2: D,
+        bend_modulus_pn_nm2: D,
         m3_pn_nm: D,
         z3_minus_1: D,
         ln_z3_minus_1: Option<D>,
     ) -> Result<Self, DomainError> {
         let f = f_name;
         finite_pos(f, "force_pn", force_pn.re(), "[1e-100, 1e100] pN")?;
-        finite_pos(f, "kb_pn_nm2", kb_pn_nm2.re(), "[1e-100, 1e100] pN·nm²")?;
+        finite_pos(f, "bend_modulus_pn_nm2", bend_modulus_pn_nm2.re(), "[1e-100, 1e100] pN·nm²")?;
         if !(z3_minus_1.re() >= 0.0 && z3_minus_1.re() <= MAX_Z3_MINUS_1) {
             return Err(DomainError::new(f, "z3_minus_1", z3_minus_1.re(), "[0, 1e6]"));
         }
         if !m3_pn_nm.re().is_finite() {
             return Err(DomainError::new(f, "m3_pn_nm", m3_pn_nm.re(), "finite"));
         }
-        let lambda = (kb_pn_nm2 / force_pn).sqrt();
-        let b = m3_pn_nm * lambda / kb_pn_nm2;
+        let lambda = (bend_modulus_pn_nm2 / force_pn).sqrt();
+        let b = m3_pn_nm * lambda / bend_modulus_pn_nm2;
         let two_z3 = z3_minus_1 + 2.0; // 1 + z3
         let one_plus_z1 = b * b / two_z3;
         let one_minus_z1 = (two_z3 * 2.0 - b * b) / two_z3;
@@ -170,20 +175,20 @@ impl<D: DualNum<f64> + Copy> EndLoop<D> {
     }
 
     /// The homoclinic (infinitely long) loop, z3 = 1: z1 = b²/2 − 1, requires 0 < |b| < 2.
-    pub fn homoclinic(force_pn: D, kb_pn_nm2: D, m3_pn_nm: D) -> Result<Self, DomainError> {
-        Self::new(force_pn, kb_pn_nm2, m3_pn_nm, D::zero())
+    pub fn homoclinic(force_pn: D, bend_modulus_pn_nm2: D, m3_pn_nm: D) -> Result<Self, DomainError> {
+        Self::new(force_pn, bend_modulus_pn_nm2, m3_pn_nm, D::zero())
     }
 
     /// The loop from its shape parameters: 1 − z1 ∈ (0, 2) and z3 − 1 ≥ 0, with M3 = +Kb·√((1+z1)(1+z3))/λ.
     pub fn from_shape(
         force_pn: D,
-        kb_pn_nm2: D,
+        bend_modulus_pn_nm2: D,
         one_minus_z1: D,
         z3_minus_1: D,
     ) -> Result<Self, DomainError> {
         const F: &str = "EndLoop::from_shape";
         finite_pos(F, "force_pn", force_pn.re(), "[1e-100, 1e100] pN")?;
-        finite_pos(F, "kb_pn_nm2", kb_pn_nm2.re(), "[1e-100, 1e100] pN·nm²")?;
+        finite_pos(F, "bend_modulus_pn_nm2", bend_modulus_pn_nm2.re(), "[1e-100, 1e100] pN·nm²")?;
         if !(one_minus_z1.re() > 0.0 && one_minus_z1.re() < 2.0 - 1e-12) {
             return Err(DomainError::new(
                 F,
@@ -195,7 +200,7 @@ impl<D: DualNum<f64> + Copy> EndLoop<D> {
         if !(z3_minus_1.re() >= 0.0 && z3_minus_1.re() <= MAX_Z3_MINUS_1) {
             return Err(DomainError::new(F, "z3_minus_1", z3_minus_1.re(), "[0, 1e6]"));
         }
-        let lambda = (kb_pn_nm2 / force_pn).sqrt();
+        let lambda = (bend_modulus_pn_nm2 / force_pn).sqrt();
         let one_plus_z1 = -one_minus_z1 + 2.0;
         let b = (one_plus_z1 * (z3_minus_1 + 2.0)).sqrt();
         Ok(Self::build(force_pn, lambda, b, one_minus_z1, one_plus_z1, z3_minus_1, None))

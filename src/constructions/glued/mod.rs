@@ -534,22 +534,22 @@ pub fn loop_state(model: &Model, turns: f64) -> Result<LoopState, SolveError> {
         )));
     }
     let lam = model.lambda_nm();
-    let (lt, kt) =
+    let (lt, twist_ratio) =
         (model.dna.length_nm / lam, model.dna.twist_modulus_pn_nm2 / model.dna.bend_modulus_pn_nm2);
-    let link = |b: f64| b * lt / (2.0 * PI * kt) + (2.0 / PI) * (0.5 * b).acos();
-    let (lo, hi) = if lt > 2.0 * kt {
-        let c = 2.0 * kt / lt;
+    let link = |b: f64| b * lt / (2.0 * PI * twist_ratio) + (2.0 / PI) * (0.5 * b).acos();
+    let (lo, hi) = if lt > 2.0 * twist_ratio {
+        let c = 2.0 * twist_ratio / lt;
         (1.0, link(2.0 * (1.0 - c * c).sqrt()))
     } else {
-        (lt / (PI * kt), 1.0)
+        (lt / (PI * twist_ratio), 1.0)
     };
     if !(turns > lo && turns < hi) {
         return Err(SolveError::Domain(DomainError::new(
             "glued::loop_state",
             "turns",
             turns,
-            "between the planar loop's writhe 1 and the largest link b·L/(2π·λ·kt) + W_loop(b) of a loop \
-             (b < 2: below the buckling torque), or for L/λ ≤ 2kt between L/(π·λ·kt) and 1",
+            "between the planar loop's writhe 1 and the largest link b·L·Kb/(2π·λ·Kt) + W_loop(b) of a loop \
+             (b < 2: below the buckling torque), or for L/λ ≤ 2Kt/Kb between L·Kb/(π·λ·Kt) and 1",
         )));
     }
     let f = |y: SVector<DualSVec64<2>, 2>| -> Result<SVector<DualSVec64<2>, 2>, SolveError> {
@@ -561,8 +561,9 @@ pub fn loop_state(model: &Model, turns: f64) -> Result<LoopState, SolveError> {
     };
     // start: the long-rod link equation solved by bisection on its monotone branch (b below the maximum's b
     // for L̃ > 2kt, where the link rises from 1; all of (0, 2) otherwise, where it falls)
-    let top = if lt > 2.0 * kt { 2.0 * (1.0 - (2.0 * kt / lt).powi(2)).sqrt() } else { 2.0 };
-    let rising = lt > 2.0 * kt;
+    let top =
+        if lt > 2.0 * twist_ratio { 2.0 * (1.0 - (2.0 * twist_ratio / lt).powi(2)).sqrt() } else { 2.0 };
+    let rising = lt > 2.0 * twist_ratio;
     let (mut blo, mut bhi) = (0.0, top);
     for _ in 0..60 {
         let mid = 0.5 * (blo + bhi);

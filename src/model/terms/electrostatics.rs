@@ -17,7 +17,7 @@ impl HelixDensity for Electrostatics {
     fn density<D: DualNum<f64> + Copy>(m: &Model, r: D, alpha: D) -> Result<D, DomainError> {
         super::check_helix("electrostatics", r.re(), alpha.re())?;
         let d = &m.derived;
-        let scale = d.bjerrum_nm * d.kt_pn_nm * m.charge_per_nm * m.charge_per_nm;
+        let scale = d.bjerrum_nm * d.thermal_energy_pn_nm * m.charge_per_nm * m.charge_per_nm;
         let x1 = r * (2.0 / d.debye_nm);
         let x2 = r * alpha.tan() * (PI / d.debye_nm);
         Ok((x1.bessel_k0()? + x2.bessel_k0()?) * scale)

@@ -15,7 +15,7 @@ impl HelixDensity for Entropy {
     fn density<D: DualNum<f64> + Copy>(m: &Model, r: D, alpha: D) -> Result<D, DomainError> {
         super::check_helix("entropy", r.re(), alpha.re())?;
         let d = &m.derived;
-        let scale = m.entropy_coefficient * d.kt_pn_nm / d.bend_persistence_nm.cbrt();
+        let scale = m.entropy_coefficient * d.thermal_energy_pn_nm / d.bend_persistence_nm.cbrt();
         let half_pitch = r * alpha.tan() * PI;
         Ok((half_pitch.powf(-2.0 / 3.0) + r.powf(-2.0 / 3.0)) * scale)
     }
