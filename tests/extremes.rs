@@ -509,15 +509,20 @@ fn moduli_subset() -> Vec<(f64, f64)> {
 /// The grid of the issue with the moduli varied one at a time (180 scenes).
 #[test]
 fn extremes_representative_subset() {
-    let grid = Grid {
+    let grid = representative(CONSTRUCTIONS.to_vec());
+    default_region_converges(&grid, &run(&grid));
+}
+
+/// The representative subset's scenes (forces, lengths, salts, moduli one at a time) for `variants`.
+fn representative(variants: Vec<Variant>) -> Grid {
+    Grid {
         forces: vec![0.05, 0.3, 3.0, 50.0],
         lengths: vec![200.0, 1430.0, 50000.0],
         salts: vec![0.001, 0.14, 1.0],
         moduli: moduli_subset(),
         turns_per_scene: 10,
-        variants: CONSTRUCTIONS.to_vec(),
-    };
-    default_region_converges(&grid, &run(&grid));
+        variants,
+    }
 }
 
 /// The default region (3 pN, 1430 nm) converges everywhere, for every construction of the grid.
@@ -533,14 +538,7 @@ fn default_region_converges(grid: &Grid, by: &BTreeMap<(u64, u64, usize), Tally>
 /// glued family, `glued::minimize`), with the same contract and the same requirement on the default region.
 #[test]
 fn extremes_glued_free_energy_subset() {
-    let grid = Grid {
-        forces: vec![0.05, 0.3, 3.0, 50.0],
-        lengths: vec![200.0, 1430.0, 50000.0],
-        salts: vec![0.001, 0.14, 1.0],
-        moduli: moduli_subset(),
-        turns_per_scene: 10,
-        variants: GLUED_FREE_ENERGY.to_vec(),
-    };
+    let grid = representative(GLUED_FREE_ENERGY.to_vec());
     default_region_converges(&grid, &run(&grid));
 }
 

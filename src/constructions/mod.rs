@@ -9,7 +9,7 @@
 //! * [`marko`]: Marko's two-phase model (PRE 2007), the cheap baseline.
 use crate::model::{Model, State};
 use nalgebra::SVector;
-use num_dual::{gradient, DualSVec64};
+use num_dual::{jacobian, DualSVec64};
 use std::f64::consts::PI;
 
 pub mod coexistence;
@@ -218,10 +218,16 @@ pub(crate) fn euler_lagrange<const N: usize>(
     names: [&str; N],
     state: impl Fn(&SVector<DualSVec64<N>, N>) -> Result<State<DualSVec64<N>>, crate::error::SolveError>,
 ) -> Result<Vec<(String, f64)>, crate::error::SolveError> {
-    let (g, dg) = gradient(|v| model.total(&state(&v)?), q)?;
-    let (_, dl) = gradient(|v| model.link(&state(&v)?), q)?;
+    // G and the link from one state (one evaluation of the loop's measures), with their gradients
+    let (_, j) = jacobian(
+        |v| {
+            let s = state(&v)?;
+            Ok::<_, crate::error::SolveError>(SVector::from([model.total(&s)?, model.link(&s)?]))
+        },
+        q,
+    )?;
+    let (dg, dl) = (j.row(0), j.row(1));
     let tau = state(&q.map(DualSVec64::<N>::from_re))?.torque_pn_nm.re;
-    let _ = g;
     Ok((0..N)
         .map(|i| {
             let a = dg[i];

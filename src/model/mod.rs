@@ -32,8 +32,17 @@ pub use terms::{
 /// −τ²/(2Kb·cos²α), faster than the entropy and the logarithmic K0 terms can stop them.)
 pub const DNA_RADIUS_NM: f64 = 1.0;
 
-/// The optional terms, by the name a scene's `model.terms` lists them with (each term's `NAME`).
+/// The optional terms, by the name a scene's `model.terms` lists them with (each term's `NAME`), in the order of
+/// their indices ([`Terms::has_index`]: `TAILS`, `ENTROPY`, `ELECTROSTATICS`, `END_LOOP`).
 pub const OPTIONAL_TERMS: [&str; 4] = [Tails::NAME, Entropy::NAME, Electrostatics::NAME, EndLoop::NAME];
+/// Index of [`Tails`] in [`OPTIONAL_TERMS`].
+pub(crate) const TAILS: usize = 0;
+/// Index of [`Entropy`] in [`OPTIONAL_TERMS`].
+pub(crate) const ENTROPY: usize = 1;
+/// Index of [`Electrostatics`] in [`OPTIONAL_TERMS`].
+pub(crate) const ELECTROSTATICS: usize = 2;
+/// Index of [`EndLoop`] in [`OPTIONAL_TERMS`].
+pub(crate) const END_LOOP: usize = 3;
 
 /// Which optional terms ([`OPTIONAL_TERMS`]) a model includes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -72,7 +81,13 @@ impl Terms {
 
     /// Whether the optional term `name` is included.
     pub fn has(&self, name: &str) -> bool {
-        OPTIONAL_TERMS.iter().position(|n| *n == name).is_some_and(|i| self.mask & (1 << i) != 0)
+        OPTIONAL_TERMS.iter().position(|n| *n == name).is_some_and(|i| self.has_index(i))
+    }
+
+    /// Whether the optional term of index `i` in [`OPTIONAL_TERMS`] is included (what the terms ask, on every
+    /// evaluation of G: a bit test, not a name lookup).
+    pub(crate) fn has_index(&self, i: usize) -> bool {
+        self.mask & (1 << i) != 0
     }
 
     /// The included optional terms' names, in the order of [`OPTIONAL_TERMS`].
@@ -187,37 +202,48 @@ impl Model {
         }
     }
 
-    /// Every included term's value on `s`, in the order G sums them. Adding a term: its file in [`terms`] and
-    /// one line here.
+    /// Every included term's value on `s`, in the order G sums them.
     pub fn contributions<D: DualNum<f64> + Copy>(
         &self,
         s: &State<D>,
     ) -> Result<Vec<(&'static str, D)>, SolveError> {
         let mut c = Vec::with_capacity(7);
-        self.add::<Tails, D>(s, &mut c)?;
-        self.add::<ElasticTails, D>(s, &mut c)?;
-        self.add::<HelixBending, D>(s, &mut c)?;
-        self.add::<HelixTwist, D>(s, &mut c)?;
-        self.add::<Entropy, D>(s, &mut c)?;
-        self.add::<Electrostatics, D>(s, &mut c)?;
-        self.add::<EndLoop, D>(s, &mut c)?;
+        self.each_term(s, &mut |name, v| c.push((name, v)))?;
         Ok(c)
+    }
+
+    /// G = Σ [`Self::contributions`], in pN·nm (summed as they come, without a list).
+    pub fn total<D: DualNum<f64> + Copy>(&self, s: &State<D>) -> Result<D, SolveError> {
+        let mut g = D::zero();
+        self.each_term(s, &mut |_, v| g += v)?;
+        Ok(g)
+    }
+
+    /// Every included term's (name, value) on `s` to `f`, in order. The list of terms: adding a term is its file
+    /// in [`terms`] and one line here.
+    fn each_term<D: DualNum<f64> + Copy>(
+        &self,
+        s: &State<D>,
+        f: &mut dyn FnMut(&'static str, D),
+    ) -> Result<(), SolveError> {
+        self.add::<Tails, D>(s, f)?;
+        self.add::<ElasticTails, D>(s, f)?;
+        self.add::<HelixBending, D>(s, f)?;
+        self.add::<HelixTwist, D>(s, f)?;
+        self.add::<Entropy, D>(s, f)?;
+        self.add::<Electrostatics, D>(s, f)?;
+        self.add::<EndLoop, D>(s, f)
     }
 
     fn add<T: Term, D: DualNum<f64> + Copy>(
         &self,
         s: &State<D>,
-        c: &mut Vec<(&'static str, D)>,
+        f: &mut dyn FnMut(&'static str, D),
     ) -> Result<(), SolveError> {
         if T::included(self) {
-            c.push((T::NAME, T::value(self, s)?));
+            f(T::NAME, T::value(self, s)?);
         }
         Ok(())
-    }
-
-    /// G = Σ [`Self::contributions`], in pN·nm.
-    pub fn total<D: DualNum<f64> + Copy>(&self, s: &State<D>) -> Result<D, SolveError> {
-        Ok(self.contributions(s)?.into_iter().fold(D::zero(), |g, (_, v)| g + v))
     }
 
     /// The helix's free energy per unit length of DNA in the plectoneme f_hel (pN): G of `s` with Lp = 1 nm,
@@ -248,9 +274,14 @@ impl Model {
         }
     }
 
-    /// The tails' Gibbs energy per length at fixed torque g = f − τω, in pN.
+    /// The tails' Gibbs energy per length at fixed torque g, in pN: Moroz–Nelson's g(F, τ) (from which their f,
+    /// ω and ζ derive), or f − τω = −τ²/(2Kt) − F without fluctuations.
     pub fn tails_gibbs<D: DualNum<f64> + Copy>(&self, tau: D) -> Result<D, SolveError> {
-        Ok(self.tails_free_energy(tau)? - tau * self.tails_link_density(tau)?)
+        if Tails::included(self) {
+            Ok(self.moroz_nelson.free_energy_per_length(D::from(self.conditions.force_pn), tau)?)
+        } else {
+            Ok(self.tails_free_energy(tau)? - tau * self.tails_link_density(tau)?)
+        }
     }
 
     /// The tails' link density ω = 2π·Lk/L in rad/nm: Moroz–Nelson's −∂g/∂τ, or τ/Kt without fluctuations.
@@ -353,5 +384,30 @@ pub(crate) fn lifted2<D: DualNum<f64> + Copy>(
         Ok(try_lift(x, |[a, b]| Ok::<_, SolveError>([small(a, b)?]))?[0])
     } else {
         direct(x[0], x[1])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_option_indices_name_their_terms() {
+        assert_eq!(
+            [
+                OPTIONAL_TERMS[TAILS],
+                OPTIONAL_TERMS[ENTROPY],
+                OPTIONAL_TERMS[ELECTROSTATICS],
+                OPTIONAL_TERMS[END_LOOP]
+            ],
+            [Tails::NAME, Entropy::NAME, Electrostatics::NAME, EndLoop::NAME]
+        );
+        let t = Terms::from_names(["entropy", "end_loop"]).unwrap();
+        assert!(
+            !t.has_index(TAILS)
+                && t.has_index(ENTROPY)
+                && !t.has_index(ELECTROSTATICS)
+                && t.has_index(END_LOOP)
+        );
     }
 }

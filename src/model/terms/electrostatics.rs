@@ -27,7 +27,7 @@ impl HelixDensity for Electrostatics {
 impl Term for Electrostatics {
     const NAME: &'static str = "electrostatics";
     fn included(m: &Model) -> bool {
-        m.terms.has(Self::NAME)
+        m.terms.has_index(crate::model::ELECTROSTATICS)
     }
     fn value<D: DualNum<f64> + Copy>(m: &Model, s: &State<D>) -> Result<D, SolveError> {
         super::helix_term::<Self, D>(m, s)

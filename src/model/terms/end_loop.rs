@@ -11,7 +11,7 @@ pub struct EndLoop;
 impl Term for EndLoop {
     const NAME: &'static str = "end_loop";
     fn included(m: &Model) -> bool {
-        m.terms.has(Self::NAME)
+        m.terms.has_index(crate::model::END_LOOP)
     }
     fn value<D: DualNum<f64> + Copy>(m: &Model, s: &State<D>) -> Result<D, SolveError> {
         // a state without a loop (a density of the helix or of the tails) has no loop energy

@@ -24,7 +24,7 @@ impl HelixDensity for Entropy {
 impl Term for Entropy {
     const NAME: &'static str = "entropy";
     fn included(m: &Model) -> bool {
-        m.terms.has(Self::NAME)
+        m.terms.has_index(crate::model::ENTROPY)
     }
     fn value<D: DualNum<f64> + Copy>(m: &Model, s: &State<D>) -> Result<D, SolveError> {
         super::helix_term::<Self, D>(m, s)

@@ -10,7 +10,7 @@ pub struct Tails;
 impl Term for Tails {
     const NAME: &'static str = "tails";
     fn included(m: &Model) -> bool {
-        m.terms.has(Self::NAME)
+        m.terms.has_index(crate::model::TAILS)
     }
     fn value<D: DualNum<f64> + Copy>(m: &Model, s: &State<D>) -> Result<D, SolveError> {
         let f = m.conditions.force_pn;
