@@ -246,29 +246,55 @@ fn family_samples(problem: &FamilyProblem) -> Vec<(SVector<f64, 5>, f64)> {
             return None;
         }
         let ell = ell.clamp(-1e4, -1.0);
-        let [b, ell, s1, m, l1] = configuration_at_cut(model, problem.turns, s1, [b, ell, m.max(1e-3), l1])?;
+        // a long loop (z3 − 1 = e^ℓ below e^−18 ≈ 1.5e-8) is homoclinic to that relative accuracy: its long-rod
+        // configuration is a sample good enough to rank and to start from (the minimizer then solves it exactly);
+        // a shorter loop is solved at its cut
+        let [b, ell, s1, m, l1] = if ell < -18.0 {
+            // (and a long loop that is no configuration is none)
+            if !(m > 0.0 && l1 > 2.0 * s1 + 2.0) {
+                return None;
+            }
+            [b, ell, s1, m, l1]
+        } else {
+            configuration_at_cut(model, problem.turns, s1, [b, ell, m.max(1e-3), l1])?
+        };
         let y = SVector::from([b, ell / ELL_SCALE, s1, m.sqrt(), l1 / lt]);
         let g = problem.objective(&y).ok()?;
         let inside = (0..5).all(|i| y[i] > lo[i] && y[i] < hi[i]);
         (inside && g.is_finite()).then_some((y, g))
     };
-    let cuts = |bs: &[f64]| -> Vec<(f64, f64)> {
-        bs.iter()
-            .filter_map(|&b| tangency_roots(b, ELL_HOMOCLINIC).ok().map(|r| (b, r)))
-            .flat_map(|(b, r)| r.into_iter().map(move |s| (b, s)))
-            .collect()
+    let grid = |cuts: &[(f64, f64)], fine: bool| -> Vec<(SVector<f64, 5>, f64)> {
+        cuts.iter().filter_map(|&(b, s)| point(b, s, fine)).collect()
     };
-    let fold = fold().ok();
-    let grid = |bs: Vec<f64>, fine: bool| -> Vec<(SVector<f64, 5>, f64)> {
-        cuts(&bs).into_iter().chain(fold).filter_map(|(b, s)| point(b, s, fine)).collect()
-    };
-    let mut samples = grid((1..=23).map(|i| 0.05 * i as f64).chain([1.18]).collect(), false);
+    let mut samples = grid(&homoclinic_cuts(false), false);
     if samples.len() < 3 {
-        let fine = [0.0225, 0.025, 0.0275].into_iter().chain((3..=118).map(|i| 0.01 * i as f64));
-        samples = grid(fine.collect(), true);
+        samples = grid(&homoclinic_cuts(true), true);
     }
     samples.sort_by(|a, b| a.0[2].total_cmp(&b.0[2]));
     samples
+}
+
+/// The cuts (b, s1) of the homoclinic loop that sample the family: both tangency roots at b = 0.05, 0.10, …,
+/// 1.15, 1.18 and the fold, or (`fine`) at b = 0.0225, 0.025, 0.0275, 0.03, 0.04, …, 1.18 and the fold. They
+/// depend on nothing but b (the loop is dimensionless), so each grid is computed once per process.
+fn homoclinic_cuts(fine: bool) -> &'static [(f64, f64)] {
+    use std::sync::OnceLock;
+    static COARSE: OnceLock<Vec<(f64, f64)>> = OnceLock::new();
+    static FINE: OnceLock<Vec<(f64, f64)>> = OnceLock::new();
+    let make = |bs: Vec<f64>| -> Vec<(f64, f64)> {
+        bs.iter()
+            .filter_map(|&b| tangency_roots(b, ELL_HOMOCLINIC).ok().map(|r| (b, r)))
+            .flat_map(|(b, r)| r.into_iter().map(move |s| (b, s)))
+            .chain(fold().ok())
+            .collect()
+    };
+    if fine {
+        FINE.get_or_init(|| {
+            make([0.0225, 0.025, 0.0275].into_iter().chain((3..=118).map(|i| 0.01 * i as f64)).collect())
+        })
+    } else {
+        COARSE.get_or_init(|| make((1..=23).map(|i| 0.05 * i as f64).chain([1.18]).collect()))
+    }
 }
 
 /// The glued family at |ΔLk| = `turns` sampled along s1 over both tangency roots and the fold, each sample an exact configuration at its cut: (b, ℓ, s1/λ, m, L̃1) and G in
