@@ -266,9 +266,9 @@ fn family_samples(problem: &FamilyProblem) -> Vec<(SVector<f64, 5>, f64)> {
     let grid = |cuts: &[(f64, f64)], fine: bool| -> Vec<(SVector<f64, 5>, f64)> {
         cuts.iter().filter_map(|&(b, s)| point(b, s, fine)).collect()
     };
-    let mut samples = grid(&homoclinic_cuts(false), false);
+    let mut samples = grid(homoclinic_cuts(false), false);
     if samples.len() < 3 {
-        samples = grid(&homoclinic_cuts(true), true);
+        samples = grid(homoclinic_cuts(true), true);
     }
     samples.sort_by(|a, b| a.0[2].total_cmp(&b.0[2]));
     samples
