@@ -1,6 +1,6 @@
 //! Rotation-extension and torque curves: for a scene and a list of added turns, the straight and plectonemic
 //! branches by continuation, the buckling point where their free energies cross (by Newton on the exact
-//! dΔG/dΔLk = 2π(τ_p − τ_s)), the extension and torque jumps there, the range where each branch exists, and the
+//! dΔG/dΔLk = 2π(τ_p − τ_s), τ the torque G defines, dG/dΔLk/2π), the extension and torque jumps there, the range where each branch exists, and the
 //! post-buckling slope from implicit differentiation (never a finite difference of the curve).
 use crate::constructions::{straight, Construction, Equilibrium, GluedClosure};
 use crate::error::SolveError;
@@ -261,7 +261,8 @@ fn buckling(scene: &Setup, branch: &mut PlectonemeBranch, lo: f64, hi: f64) -> R
             let s = straight::state(sc, n)?;
             let p = branch.solve(n)?;
             let d = p.free_energy_pn_nm - s.free_energy_pn_nm;
-            let dd = 2.0 * std::f64::consts::PI * (p.torque_pn_nm - s.torque_pn_nm);
+            // dG/dΔLk = 2π × the torque G defines (M3 at a Kirchhoff equilibrium; not on the glued family's minimum)
+            let dd = 2.0 * std::f64::consts::PI * (p.link_torque_pn_nm - s.torque_pn_nm);
             Ok((d, dd, (s, p)))
         },
         lo,
@@ -376,13 +377,17 @@ fn sweep(
     straight: &mut dyn FnMut(f64) -> Result<Point, SolveError>,
     plect: &mut dyn FnMut(f64) -> Result<Point, SolveError>,
     failed: &mut Vec<FailedPoint>,
+    absent: &mut Vec<FailedPoint>,
     progress: &mut dyn FnMut(usize),
 ) -> Vec<(Option<Point>, Option<Point>)> {
     let mut pairs = Vec::with_capacity(sorted.len());
     for (i, &n) in sorted.iter().enumerate() {
         let mut one = |branch: Branch, r: Result<Point, SolveError>| match r {
             Ok(p) => Some(p),
-            Err(e) if is_absent(&e) => None,
+            Err(e) if is_absent(&e) => {
+                absent.push(FailedPoint { turns: n, branch, reason: e.to_string() });
+                None
+            }
             Err(e) => {
                 failed.push(FailedPoint { turns: n, branch, reason: e.to_string() });
                 None
@@ -405,6 +410,7 @@ pub fn compute(scene: &Setup, turns: &[f64], progress: &mut dyn FnMut(usize)) ->
     sorted.sort_by(f64::total_cmp);
     let mut points = Vec::new();
     let mut failed = Vec::new();
+    let mut absent = Vec::new();
     let mut notes = Vec::new();
     let has_plectoneme = scene.construction != Construction::Straight;
     let (mut branch, branch_error) = match PlectonemeBranch::new(scene) {
@@ -446,8 +452,44 @@ pub fn compute(scene: &Setup, turns: &[f64], progress: &mut dyn FnMut(usize)) ->
                 ))),
             }
         };
-        sweep(&sorted, &mut straight, &mut plect, &mut failed, progress)
+        sweep(&sorted, &mut straight, &mut plect, &mut failed, &mut absent, progress)
     };
+    // why a branch is absent, where that is not plain from the curve: at a single turn value, and in a gap
+    // inside a branch's range (each gap once, with the reason at its first turn)
+    for branch in [Branch::Straight, Branch::Plectoneme] {
+        let on = |q: &(Option<Point>, Option<Point>)| match branch {
+            Branch::Straight => q.0.is_some(),
+            Branch::Plectoneme => q.1.is_some(),
+        };
+        let (first, last) = (pairs.iter().position(on), pairs.iter().rposition(on));
+        let mut k = 0;
+        while k < pairs.len() {
+            let inside = matches!((first, last), (Some(a), Some(b)) if k > a && k < b);
+            if !on(&pairs[k]) && (sorted.len() == 1 || inside) {
+                let start = k;
+                while k < pairs.len() && !on(&pairs[k]) {
+                    k += 1;
+                }
+                let n0 = sorted[start];
+                let why =
+                    absent.iter().find(|f| f.branch == branch && f.turns == n0).map(|f| f.reason.clone());
+                if let Some(why) = why {
+                    let at = if k - start == 1 {
+                        format!("at {} turns", crate::error::show(n0))
+                    } else {
+                        format!(
+                            "at {} to {} turns",
+                            crate::error::show(n0),
+                            crate::error::show(sorted[k - 1])
+                        )
+                    };
+                    notes.push(format!("no {} branch {at}: {why}", branch.name()));
+                }
+            } else {
+                k += 1;
+            }
+        }
+    }
     let mut pairs = pairs;
     // stability, and the buckling bracket: the first sign change of G_p − G_s on the positive side, or the
     // straight branch's end while the plectoneme exists (a stability limit, no crossing)
@@ -615,7 +657,7 @@ mod tests {
             _ => Ok(point(n, Branch::Plectoneme)),
         };
         let mut done = 0;
-        let pairs = sweep(&turns, &mut straight, &mut plect, &mut failed, &mut |k| done = k);
+        let pairs = sweep(&turns, &mut straight, &mut plect, &mut failed, &mut Vec::new(), &mut |k| done = k);
         assert_eq!(done, 3);
         assert_eq!(pairs.len(), 3);
         assert!(pairs[0].1.is_none() && pairs[1].1.is_none() && pairs[2].1.is_some());

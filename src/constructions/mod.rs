@@ -136,7 +136,7 @@ impl Equilibrium {
             extension_nm: model.extension(s)?,
             radius_nm: helix.then_some(s.radius_nm),
             pitch_angle_rad: helix.then_some(s.pitch_angle_rad),
-            plectoneme_length_nm: s.plectoneme_length_nm,
+            plectoneme_length_nm: if helix { s.plectoneme_length_nm } else { 0.0 },
             plectoneme_turns: if helix { s.plectoneme_turns() } else { 0.0 },
             free_energy_pn_nm: terms.iter().map(|t| t.1).sum(),
             terms: terms.into_iter().map(|(k, v)| (k.to_string(), v)).collect(),

@@ -33,7 +33,7 @@ pub use terms::{
 pub const DNA_RADIUS_NM: f64 = 1.0;
 
 /// The optional terms, by the name a scene's `model.terms` lists them with (each term's `NAME`), in the order of
-/// their indices ([`Terms::has_index`]: `TAILS`, `ENTROPY`, `ELECTROSTATICS`, `END_LOOP`).
+/// their indices (`Terms::has_index`: `TAILS`, `ENTROPY`, `ELECTROSTATICS`, `END_LOOP`).
 pub const OPTIONAL_TERMS: [&str; 4] = [Tails::NAME, Entropy::NAME, Electrostatics::NAME, EndLoop::NAME];
 /// Index of [`Tails`] in [`OPTIONAL_TERMS`].
 pub(crate) const TAILS: usize = 0;

@@ -19,7 +19,7 @@
 //! Negative ΔLk is the mirror image: solved at |ΔLk|, with the torques, the writhe and the slope reversed.
 use super::{Construction, Equilibrium, GluedClosure};
 use crate::error::{DomainError, SolveError};
-use crate::model::{LoopMeasures, Model, State};
+use crate::model::{LoopMeasures, Model, State, DNA_RADIUS_NM};
 use crate::numerics::{minimize as sqp, sensitivity, ConstrainedProblem, SqpOptions};
 use nalgebra::{SVector, Vector3};
 use num_dual::DualNum;
@@ -339,30 +339,49 @@ pub fn minimize(
              (L1 > 2s1 + 2λ)",
         ))
     })?;
-    // a warm start is kept only if it reaches the lowest G the samples show (else it is a local minimum)
+    // a warm start (the minimum at a nearby ΔLk) is kept if it reaches the lowest G the samples show; else the
+    // minimizer also starts from that sample, and the lower of the two minima is the result. From the coarse
+    // samples it can need a few hundred iterations (m of tens of turns, or a minimum far along s1 from the
+    // nearest sample): at least 1000 are allowed on that path.
     let lowest = |r: &crate::numerics::SqpReport<5, 4>| r.objective <= best_g + 1e-12 * best_g.abs().max(1.0);
-    let warm = start.and_then(|y| sqp(&problem, SVector::from(y), options).ok()).filter(lowest);
-    let rep = match warm {
-        Some(r) => r,
-        // from the coarse samples the minimizer can need a few hundred iterations (m of tens of turns, or the
-        // minimum far along s1 from the nearest sample): at least 1000 are allowed on this path
-        None => match sqp(&problem, best, SqpOptions { max_iterations: options.max_iterations.max(1000), ..options }) {
-            Ok(r) => r,
-            // the samples' lowest G at their first or last cut (in s1): G falls towards the family's edge,
-            // where the tails beyond the cut vanish (L1 → 2s1) or the loop flattens (b → 0)
-            Err(_) if [samples.first(), samples.last()].iter().flatten().any(|s| s.0 == best) => {
-                return Err(SolveError::Domain(DomainError::new(
-                    "glued::minimize",
-                    "turns",
-                    turns,
-                    "a link whose free-energy minimum lies inside the glued family: here G over the family is \
-                     lowest at its edge (the extreme sampled cut in s1), where the tails beyond the cut vanish \
-                     or the loop flattens, so the glued branch has no minimum",
-                )))
-            }
-            Err(e) => return Err(e),
-        },
+    let warm = start.and_then(|y| sqp(&problem, SVector::from(y), options).ok());
+    let cold = match &warm {
+        Some(w) if lowest(w) => None,
+        _ => Some(sqp(
+            &problem,
+            best,
+            SqpOptions { max_iterations: options.max_iterations.max(1000), ..options },
+        )),
     };
+    let rep = match (warm, cold) {
+        (Some(w), None) => w,
+        (Some(w), Some(Ok(c))) => {
+            if c.objective < w.objective {
+                c
+            } else {
+                w
+            }
+        }
+        (None, Some(Ok(c))) => c,
+        (Some(w), Some(Err(_))) => w,
+        // no minimum from the samples' lowest cut, and it is their first or last in s1: G over the sampled family
+        // falls towards its edge
+        (None, Some(Err(_))) if [samples.first(), samples.last()].iter().flatten().any(|s| s.0 == best) => {
+            return Err(SolveError::Domain(DomainError::new(
+                "glued::minimize",
+                "turns",
+                turns,
+                "a link whose free-energy minimum lies inside the glued family: here G over the sampled family is \
+                 lowest at its extreme cut in s1 (towards the end of the family, where the tails beyond the cut \
+                 shorten below a few λ) and the minimizer finds no minimum from there",
+            )));
+        }
+        (None, Some(Err(e))) => return Err(e),
+        (None, None) => unreachable!("a cold start runs without a warm one"),
+    };
+    // a local minimum above the samples' lowest G (towards the family's edge) is what the minimizer found, and
+    // says so
+    let above = rep.objective - best_g;
     let y = rep.x;
     let (lo, hi) = problem.bounds();
     if let Some(i) = (0..5).find(|&i| (y[i] - lo[i]).abs() < 1e-9 || (hi[i] - y[i]).abs() < 1e-9) {
@@ -400,7 +419,32 @@ pub fn minimize(
     e.reduced_hessian_min_eigenvalue = Some(rep.reduced_hessian_min_eigenvalue);
     e.iterations = rep.iterations;
     e.termination = rep.termination;
+    if above > 1e-12 * best_g.abs().max(1.0) {
+        e.termination.push_str(&format!(
+            "; a local minimum: a sample of the family (towards its edge) has G lower by {} pN·nm",
+            crate::error::show(above * problem.energy_scale())
+        ));
+    }
     e.x = y.iter().copied().collect();
+    // the geometry must be one: the cut inside the loop (s1 < L1/2), and a helix no thinner than the DNA
+    if u[2] >= 0.5 * u[4] {
+        return Err(SolveError::Domain(DomainError::new(
+            "glued::minimize",
+            "turns",
+            turns,
+            "a glued configuration whose cut lies inside its loop (s1 < L1/2): here the minimum of G puts the cut \
+             beyond the loop's end",
+        )));
+    }
+    if helix && e.radius_nm.is_some_and(|r| r <= DNA_RADIUS_NM) {
+        return Err(SolveError::Domain(DomainError::new(
+            "glued::minimize",
+            "turns",
+            turns,
+            "a glued helix of radius above the DNA's hard core (r > 1 nm): here the minimum of G over the glued \
+             family has a thinner helix, the strands overlapping",
+        )));
+    }
     Ok(e)
 }
 
