@@ -2,9 +2,9 @@
 """Effective linear charge density nu(c) of DNA from the nonlinear Poisson-Boltzmann equation.
 
 Writes ``tests/data/effective_charge.csv`` (the table embedded in
-``src/thermal/effective_charge.rs``) and ``tests/data/effective_charge_check.csv`` (off-node check
+``src/model/effective_charge.rs``) and ``tests/data/effective_charge_check.csv`` (off-node check
 values, read by ``tests/effective_charge.rs``). ``--rust`` also prints the table as the Rust
-``const`` array that ``src/thermal/effective_charge.rs`` embeds (paste it there after regenerating).
+``const`` array that ``src/model/effective_charge.rs`` embeds (paste it there after regenerating).
 
 Run as ``python3 scripts/gen_effective_charge.py [--rust]`` (Python >= 3.9, numpy, scipy;
 ``pip install numpy scipy``). Deterministic (no random input, fixed step counts and iteration
@@ -260,7 +260,7 @@ def dop853_check(salt, domain=DOMAIN):
 
 
 def lagrange4(xq, xs, ys):
-    """The interpolation of src/thermal/effective_charge.rs: 4-point Lagrange in (ln c, ln nu)."""
+    """The interpolation of src/model/effective_charge.rs: 4-point Lagrange in (ln c, ln nu)."""
     n = len(xs)
     j = int(np.searchsorted(xs, xq, side="right")) - 1
     j = min(max(j, 1), n - 3)

@@ -3,10 +3,13 @@
 WHOLE glued family (both tangency roots, through the fold), and its minimum.
 
 Writes ``tests/data/glued_family_reference.csv`` (one row per case, at the minimum of G over the feasible
-family) and ``tests/data/glued_family_scan.csv`` (G on ~40 points of the feasible family per case).
+family) and ``tests/data/glued_family_scan.csv`` (G on 40 points of the feasible family per case, at the
+Chebyshev-Gauss nodes of each feasible interval of s1).
 Run as ``python3 scripts/gen_glued_family_reference.py`` from the repository root (Python >= 3.9,
-``pip install mpmath``; no scipy). Run time: about 13 min on one core with mpmath's pure-Python backend (it
-prints its own). Deterministic: no random input; the output is identical from run to run.
+``pip install mpmath``; no scipy). Run time: about 7 min (395 s) on one core with mpmath's pure-Python backend
+(it prints its own; gmpy2, if installed, makes mpmath faster). Deterministic: no random input, the output is
+identical from run to run. Development: ``python3 scripts/gen_glued_family_reference.py CASE...`` runs only the
+named cases (see CASES) and writes nothing.
 
 Model: the paper "Shape and energetics of DNA plectonemes" (§4-5, eqs 11-25) with the errata of
 ``docs/glued_plectoneme_derivation.md`` and ``docs/model.md`` §3. All model definitions are
@@ -23,12 +26,15 @@ kt = Kt/Kb, Lt = L/lambda. Unknowns (b, ell = ln(z3 - 1), s1, m, L1):
   G = [delta + (h - 1) L1] + b^2 Lt/(2 kt) + (cos^4 alpha/r^2) L2 - (L1 - delta).
 
 Method. The family is parametrized by the cut s1 itself: for given s1 the four constraints are solved for
-(b, ell, m, L1) by Newton's method (central-difference Jacobian, Gaussian elimination with pivoting), continued
-along s1 from the homoclinic fold outward in both directions. The tangency curve b(s1) has a maximum (the fold)
-where the two tangency roots merge; s1 is a regular parameter through it (dT/db != 0 there), so the family is
-one smooth curve, "first root" = s1 below the case's own fold (the outer lobe, local maximum of X^2 + Z^2 -- the
-only root the Rust library uses), "second root" = s1 above it. Working precision: 45 digits plus the digits that
-m = 1 - m1 (m1 ~ eps) needs, i.e. 45 + |ell|/ln 10 (up to ~80 digits for the 1 um rod).
+(b, ell, m, L1) by Newton's method (central-difference Jacobian, Gaussian elimination with pivoting). The
+tangency curve b(s1) has a maximum (the fold) where the two tangency roots merge; s1 is a regular parameter
+through it (dT/db != 0 there), so the family is one smooth curve: "first root" = s1 below the case's own fold
+(the outer lobe, local maximum of X^2 + Z^2 -- the only root the Rust library uses), "second root" = s1 above it.
+The family is first traced from the homoclinic fold outward in both directions by continuation with a local
+parameter (s1, or ell or L1 where those move much faster: near the first root's edge ell rises by ~60 while s1
+moves by 0.07), until b < 0.05 (the ends b -> 0 at s1 -> 0.881, 1.915), the edge below, or the solver stops;
+the scan points (fixed s1) are then solved from interpolated guesses. Working precision: 45 digits plus the
+digits that m = 1 - m1 (m1 ~ eps) needs, i.e. 45 + |ell|/ln 10 + 5 (up to ~85 digits for the 1 um rod).
 Feasible: m > 0 and L1 > 2 s1 + 2 (a loop of at least one lambda remains beyond each cut; the Rust library's
 filter). The feasible set's boundaries are solved exactly: m = 0 (then L1 = Lt: the plain end loop, whose G does
 not depend on s1, the same state on both roots) and L1 = 2 s1 + 2 ("edge"). Local minima of G on the scan are
@@ -96,7 +102,7 @@ def gauss(J, r):
     return x
 
 
-def newton(f, x0, ell_index=1, maxit=60, ell_fixed=None):
+def newton(f, x0, ell_index=1, maxit=40, ell_fixed=None):
     """Newton's method with a central-difference Jacobian (step 1e-15), kept while it contracts the step by 20x
     or more per iteration (chord steps, one residual each) and recomputed otherwise. Converged when the step
     is below the attainable accuracy 10^-(EFF_DIGITS - 10), or when it stalls below 1e-25 (the prototype
@@ -131,7 +137,7 @@ def newton(f, x0, ell_index=1, maxit=60, ell_fixed=None):
             step = max(abs(d) for d in dx)
         if step < mp.mpf(10) ** (-(EFF_DIGITS - 10)):
             return x
-        if not mp.isfinite(step) or step > 1e3:
+        if not mp.isfinite(step) or step > 1e3 or (it >= 12 and step > 1e-6):
             raise ValueError('Newton diverged')
         if prev is not None and step > prev / 20:
             if fresh and it > 4 and step < mp.mpf('1e-25'):
@@ -191,7 +197,7 @@ def fold_homoclinic():
 
 
 SCALE = [mp.mpf(1), mp.mpf(40), mp.mpf(1), mp.mpf(1), mp.mpf(40)]   # of u = (b, ell, s1, m, L1) in the march
-MAX_STEP = [None, mp.mpf(3), mp.mpf('0.05'), None, mp.mpf(3)]        # largest step of the parameter (ell, s1, L1)
+STEP = mp.mpf('0.05')                                                  # largest step, in units SCALE
 
 
 def solve_fixed(case, u_guess, p, dlk=None):
@@ -234,8 +240,10 @@ def march(case, s_fold, b_fold):
                 p, d = 2, [0, 0, direction, 0, 0]
             else:
                 d = [x - y for x, y in zip(hist[-1], hist[-2])]
-                p = max((1, 2, 4), key=lambda i: abs(d[i]) / SCALE[i])
-            dp = MAX_STEP[p] * frac * (1 if d[p] > 0 else -1)
+                p = max((1, 4), key=lambda i: abs(d[i]) / SCALE[i])
+                if abs(d[p]) / SCALE[p] < 2 * abs(d[2]):
+                    p = 2      # s1 unless another parameter moves twice as fast (hysteresis at turning points)
+            dp = STEP * SCALE[p] * frac * (1 if d[p] > 0 else -1)
             guess = [x + dx * dp / d[p] for x, dx in zip(hist[-1], d)] if len(hist) > 1 else \
                 [hist[-1][i] + (dp if i == 2 else 0) for i in range(5)]
             if not (mp.mpf('0.3') < guess[2] < mp.mpf('2.6')):
@@ -469,14 +477,14 @@ def run_case(case, s_fold_h, b_fold_h, log):
     for iv in intervals:
         log(f"  feasible: s1 in [{mp.nstr(iv[0], 12)} ({iv[1]}), {mp.nstr(iv[3], 12)} ({iv[4]})] "
             f"roots {root(iv[0])}..{root(iv[3])}")
-    # scan: midpoints, N_SCAN in total, by length
+    # scan: N_SCAN points in total, shared by length; in each interval the Chebyshev-Gauss nodes (all inside,
+    # denser towards the ends, where boundary minima sit: the first node is ~1e-3 of the interval from its end)
     total = sum(iv[3] - iv[0] for iv in intervals)
     scan = []
     for iv in intervals:
         n = max(3, int(mp.nint(N_SCAN * (iv[3] - iv[0]) / total)))
-        h = (iv[3] - iv[0]) / n
         for k in range(n):
-            s = iv[0] + (k + mp.mpf(1) / 2) * h
+            s = iv[0] + (iv[3] - iv[0]) * (1 - mp.cos((2 * k + 1) * mp.pi / (2 * n))) / 2
             y = fam.y(s)
             scan.append((s, y, case.G(s, y)))
     log(f"  scan: {len(scan)} points ({time.time() - t0:.0f} s)")
@@ -520,21 +528,22 @@ def run_case(case, s_fold_h, b_fold_h, log):
     elif kind == 'loop_state':
         gs = [loop_state(case, case.dlk + sg * hd, y[0])[2] for sg in (1, -1)]
         dG = (gs[0] - gs[1]) / (2 * hd)
-    else:   # edge
+    elif kind == 'edge':   # the minimum stays on the edge L1 = 2 s1 + 2
         gs = []
         for sg in (1, -1):
-            fd_s = s1
             f = lambda b, ell, s, m, L1, sg=sg: case.residuals(b, ell, s, m, L1, case.dlk + sg * hd) + [L1 - 2 * s - 2]
-            b_, ell_, s_, m_, L1_ = newton(f, [y[0], y[1], fd_s, y[2], y[3]])
+            b_, ell_, s_, m_, L1_ = newton(f, [y[0], y[1], s1, y[2], y[3]])
             gs.append(case.G(s_, [b_, ell_, m_, L1_]))
         dG = (gs[0] - gs[1]) / (2 * hd)
-    link_torque = dG / (2 * mp.pi) * KB / case.lam
+    else:                  # 'family_end': the last traced point, not a stationary point of anything
+        dG = None
+    link_torque = dG / (2 * mp.pi) * KB / case.lam if dG is not None else None
     ls = loop_state(case)
     g_loop = ls[2] * KB / case.lam if ls is not None else None
     bs = 2 * mp.pi * case.kt * case.dlk / case.Lt
     g_str = (bs ** 2 * case.Lt / (2 * case.kt) - case.Lt) * KB / case.lam if bs < 2 else None
     q = row_quantities(case, s1, y)
-    log(f"  minimum: {kind}, {root(s1)} root; link torque {mp.nstr(link_torque, 16)} vs M3 "
+    log(f"  minimum: {kind}, {root(s1)} root; link torque {mp.nstr(link_torque, 16) if dG is not None else '-'} vs M3 "
         f"{mp.nstr(q['M3'], 16)} pN nm; G_loop = {mp.nstr(g_loop, 16) if g_loop is not None else '-'}, "
         f"G_straight = {mp.nstr(g_str, 16) if g_str is not None else '- (b_s >= 2)'} ({time.time() - t0:.0f} s)")
     if ls is not None:

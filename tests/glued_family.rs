@@ -128,8 +128,9 @@ fn no_configuration_of_the_independent_scan_is_below_the_minimum() {
 }
 
 /// The library's own sampling of the family (`glued::family_scan`, a route that uses no minimizer) agrees: each
-/// sample is an exact configuration (the library's G of that state recomputed by `glued::configuration` equals
-/// it), none is below the minimum, and the samples cover both roots.
+/// sample is a glued configuration holding the link (its state's link, from `Model::link`, is ΔLk to 1e-9 turns,
+/// the accuracy of a long loop's sample, exact to e^ℓ < 1.5e-8 relative; its tails and helices make up L to 1e-9),
+/// none is below the minimum, and the samples cover both roots.
 #[test]
 fn the_library_scan_covers_both_roots_and_stays_above_the_minimum() {
     let row =
@@ -142,8 +143,10 @@ fn the_library_scan_covers_both_roots_and_stays_above_the_minimum() {
     assert!(samples.iter().any(|(y, _)| y[2] < s1_fold) && samples.iter().any(|(y, _)| y[2] > s1_fold));
     for (y, g) in &samples {
         let (_, s) = glued::configuration(&m, *y).unwrap();
-        let g2 = m.total(&s).unwrap();
-        assert!((g2 - g).abs() <= 1e-12 * g.abs().max(1.0), "{y:?}: {g2} vs {g}");
+        let link = m.link(&s).unwrap();
+        assert!((link - 8.6).abs() <= 1e-9 * 8.6, "{y:?}: link {link}");
+        let length = s.tails_length_nm + s.plectoneme_length_nm;
+        assert!((length / 1000.0 - 1.0).abs() <= 1e-9, "{y:?}: length {length}");
         assert!(*g >= e.free_energy_pn_nm - 1e-9 * e.free_energy_pn_nm.abs(), "{y:?}: {g} below the minimum");
     }
 }
