@@ -377,7 +377,7 @@ fn sweep(
     straight: &mut dyn FnMut(f64) -> Result<Point, SolveError>,
     plect: &mut dyn FnMut(f64) -> Result<Point, SolveError>,
     failed: &mut Vec<FailedPoint>,
-    absent: &mut Vec<FailedPoint>,
+    absent: &mut Vec<(f64, Branch, SolveError)>,
     progress: &mut dyn FnMut(usize),
 ) -> Vec<(Option<Point>, Option<Point>)> {
     let mut pairs = Vec::with_capacity(sorted.len());
@@ -385,7 +385,8 @@ fn sweep(
         let mut one = |branch: Branch, r: Result<Point, SolveError>| match r {
             Ok(p) => Some(p),
             Err(e) if is_absent(&e) => {
-                absent.push(FailedPoint { turns: n, branch, reason: e.to_string() });
+                // kept unformatted: most absences are never reported
+                absent.push((n, branch, e));
                 None
             }
             Err(e) => {
@@ -471,8 +472,7 @@ pub fn compute(scene: &Setup, turns: &[f64], progress: &mut dyn FnMut(usize)) ->
                     k += 1;
                 }
                 let n0 = sorted[start];
-                let why =
-                    absent.iter().find(|f| f.branch == branch && f.turns == n0).map(|f| f.reason.clone());
+                let why = absent.iter().find(|f| f.1 == branch && f.0 == n0).map(|f| f.2.to_string());
                 if let Some(why) = why {
                     let at = if k - start == 1 {
                         format!("at {} turns", crate::error::show(n0))
