@@ -525,6 +525,12 @@ fn solve_cmd(args: &SolveArgs) -> Result<(), Failure> {
             );
             println!("  extension            {} nm", p.extension_nm);
             println!("  torque               {} pN·nm", p.torque_pn_nm);
+            if (p.link_torque_pn_nm - p.torque_pn_nm).abs() > 1e-9 * p.torque_pn_nm.abs().max(1.0) {
+                println!(
+                    "  dG/dΔLk/2π           {} pN·nm (≠ the twist moment: not a Kirchhoff equilibrium)",
+                    p.link_torque_pn_nm
+                );
+            }
             println!("  free energy G        {} pN·nm", p.free_energy_pn_nm);
             println!("  slope d(ext)/d(ΔLk)  {} nm/turn", p.slope_nm_per_turn);
             if let Some(r) = p.radius_nm {
@@ -544,6 +550,14 @@ fn solve_cmd(args: &SolveArgs) -> Result<(), Failure> {
                 false,
             );
             print_named("residuals", "residuals            (none: closed form)", &p.residuals, true);
+            if !p.paper_closures.is_empty() {
+                print_named(
+                    "the paper's closures at this state (diagnostics, not its equations)",
+                    "",
+                    &p.paper_closures,
+                    true,
+                );
+            }
         }
         if curve.points.is_empty() {
             println!("\nno branch exists at {} turns", args.turns);

@@ -1,5 +1,6 @@
 //! The words and numbers of the command line's summaries and table comments.
 use crate::curve::{Branch, Buckling, BucklingKind, Curve, FailedPoint};
+use crate::model::Term as _;
 use crate::scene::Scene;
 use std::fmt::Write as _;
 
@@ -52,9 +53,14 @@ pub fn describe_buckling(b: &Buckling) -> String {
     s
 }
 
-/// The scene's optional terms, comma separated (`none` without any).
+/// The scene's optional terms, comma separated (`none` without any; the glued construction always has the end
+/// loop).
 pub fn terms_list(file: &Scene) -> String {
-    let names: Vec<String> = file.model.terms.iter().map(|t| t.name().to_string()).collect();
+    let mut names: Vec<String> = file.model.terms.iter().map(|t| t.name().to_string()).collect();
+    let glued = file.model.construction == crate::constructions::Construction::Glued;
+    if glued && !names.iter().any(|n| n == crate::model::EndLoop::NAME) {
+        names.push(format!("{} (part of the glued construction)", crate::model::EndLoop::NAME));
+    }
     if names.is_empty() {
         "none".into()
     } else {
