@@ -415,7 +415,11 @@ pub fn solve(m: &Model, turns: f64, start: Start, options: SqpOptions) -> Result
     e.kkt_residual = rep.kkt_residual;
     e.constraint_residual = rep.constraint_residual;
     e.reduced_hessian_min_eigenvalue = Some(rep.reduced_hessian_min_eigenvalue);
-    e.euler_lagrange = euler_lagrange(m, &q, UNKNOWNS, |v| state(m, v))?;
+    // objective G/(F·L) and constraint (link − n)/S: the gradients in x scaled back (r_i is scale-free per
+    // coordinate, but the two parts must be in the same units)
+    let dg = rep.gradient * problem.energy_scale();
+    let dl = rep.jacobian.row(0).transpose() * problem.link_scale();
+    e.euler_lagrange = euler_lagrange(&dg, &dl, s.torque_pn_nm, UNKNOWNS);
     e.iterations = rep.iterations;
     e.termination = rep.termination;
     e.x = x.iter().copied().collect();

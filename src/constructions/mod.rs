@@ -9,7 +9,6 @@
 //! * [`marko`]: Marko's two-phase model (PRE 2007), the cheap baseline.
 use crate::model::{Model, State};
 use nalgebra::SVector;
-use num_dual::{jacobian, DualSVec64};
 use std::f64::consts::PI;
 
 pub mod coexistence;
@@ -209,30 +208,23 @@ impl Equilibrium {
     }
 }
 
-/// The Euler–Lagrange residuals of a state parametrized by physical unknowns q (`state(q)`), from G by num-dual:
-/// r_i = (∂G/∂q_i − 2πτ·∂ΔLk/∂q_i)/max(|∂G/∂q_i|, |2πτ·∂ΔLk/∂q_i|, tiny) at the state's torque τ (the
-/// multiplier of the link constraint is 2πτ at a Kirchhoff equilibrium: the torque is conjugate to the link).
+/// The Euler–Lagrange residuals of a state from the gradients of G and of the link in any coordinates x that map
+/// to the physical unknowns q one by one (q_i a function of x_i alone, as the constructions' scalings are), from G
+/// by num-dual (the minimizer's exact derivatives at the solution): r_i = (∂G/∂q_i − 2πτ·∂ΔLk/∂q_i)/max(|∂G/∂q_i|,
+/// |2πτ·∂ΔLk/∂q_i|) at the state's torque τ (the multiplier of the link constraint is 2πτ at a Kirchhoff
+/// equilibrium: the torque is conjugate to the link). The ratio does not depend on the coordinates, so ∂/∂x_i
+/// gives the same r_i as ∂/∂q_i.
 pub(crate) fn euler_lagrange<const N: usize>(
-    model: &Model,
-    q: &SVector<f64, N>,
+    dg_dx: &SVector<f64, N>,
+    dlink_dx: &SVector<f64, N>,
+    tau: f64,
     names: [&str; N],
-    state: impl Fn(&SVector<DualSVec64<N>, N>) -> Result<State<DualSVec64<N>>, crate::error::SolveError>,
-) -> Result<Vec<(String, f64)>, crate::error::SolveError> {
-    // G and the link from one state (one evaluation of the loop's measures), with their gradients
-    let (_, j) = jacobian(
-        |v| {
-            let s = state(&v)?;
-            Ok::<_, crate::error::SolveError>(SVector::from([model.total(&s)?, model.link(&s)?]))
-        },
-        q,
-    )?;
-    let (dg, dl) = (j.row(0), j.row(1));
-    let tau = state(&q.map(DualSVec64::<N>::from_re))?.torque_pn_nm.re;
-    Ok((0..N)
+) -> Vec<(String, f64)> {
+    (0..N)
         .map(|i| {
-            let a = dg[i];
-            let b = 2.0 * PI * tau * dl[i];
+            let a = dg_dx[i];
+            let b = 2.0 * PI * tau * dlink_dx[i];
             (names[i].to_string(), (a - b) / a.abs().max(b.abs()).max(f64::MIN_POSITIVE))
         })
-        .collect())
+        .collect()
 }

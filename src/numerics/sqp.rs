@@ -72,6 +72,10 @@ pub struct SqpReport<const N: usize, const M: usize> {
     pub iterations: u64,
     /// argmin's termination reason, as text.
     pub termination: String,
+    /// ∇G at the minimizer (exact, from num-dual).
+    pub gradient: SVector<f64, N>,
+    /// The constraints' Jacobian ∂c/∂x at the minimizer (exact, from num-dual).
+    pub jacobian: SMatrix<f64, M, N>,
     /// The Lagrangian's Hessian and the constraints' Jacobian at (x, multipliers), from the last iteration
     /// (reused by [`sensitivity`]).
     second_order: Option<(SMatrix<f64, N, N>, SMatrix<f64, M, N>)>,
@@ -360,12 +364,18 @@ pub fn minimize<P: ConstrainedProblem<N, M>, const N: usize, const M: usize>(
             reason: reason.map(|r| r.text().to_string()).unwrap_or_else(|| "unknown".into()),
         });
     }
-    let second_order = match &res.solver.next {
-        Some((xn, l)) if *xn == x => Some((l.h, l.j)),
-        _ => None,
+    let (second_order, gradient, jacobian) = match &res.solver.next {
+        Some((xn, l)) if *xn == x => (Some((l.h, l.j)), l.g, l.j),
+        _ => {
+            let (_, g) = gradient(|v| problem.objective(&v), &x)?;
+            let (_, j) = jacobian(|v| problem.constraints(&v), &x)?;
+            (None, g, j)
+        }
     };
     Ok(SqpReport {
         second_order,
+        gradient,
+        jacobian,
         x,
         multipliers: res.solver.lambda,
         objective: state.get_cost(),
