@@ -36,7 +36,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 }
                 Err(SolveError::Domain(d)) => {
                     errs.push(turns);
-                    if d.range.contains("edge") {
+                    if d.range.contains("extreme cut") {
                         "typed error: G lowest at the family's edge".to_string()
                     } else {
                         format!("typed error: {}", d.range.chars().take(60).collect::<String>())
