@@ -13,7 +13,7 @@ use plectoneme::output::json::CurveSummary;
 use plectoneme::output::plots::{curve_chart, family_chart, FamilyMember};
 use plectoneme::output::table::csv_table;
 use plectoneme::output::text::{
-    construction_name, describe_failed, family_label, one_line, points_on, terms_list,
+    construction_name, describe_failed, family_label, one_line, points_on, sig6, terms_list,
 };
 use plectoneme::scene::{self, Scene, SceneError};
 use plectoneme::solve::Setup;
@@ -523,25 +523,25 @@ fn solve_cmd(args: &SolveArgs) -> Result<(), Failure> {
                 p.branch.name(),
                 if p.stable { "stable: lowest free energy" } else { "metastable" }
             );
-            println!("  extension            {} nm", p.extension_nm);
-            println!("  torque               {} pN·nm", p.torque_pn_nm);
+            println!("  extension            {} nm", sig6(p.extension_nm));
+            println!("  torque               {} pN·nm", sig6(p.torque_pn_nm));
             if (p.link_torque_pn_nm - p.torque_pn_nm).abs() > 1e-9 * p.torque_pn_nm.abs().max(1.0) {
                 println!(
                     "  dG/dΔLk/2π           {} pN·nm (≠ the twist moment: not a Kirchhoff equilibrium)",
-                    p.link_torque_pn_nm
+                    sig6(p.link_torque_pn_nm)
                 );
             }
-            println!("  free energy G        {} pN·nm", p.free_energy_pn_nm);
-            println!("  slope d(ext)/d(ΔLk)  {} nm/turn", p.slope_nm_per_turn);
+            println!("  free energy G        {} pN·nm", sig6(p.free_energy_pn_nm));
+            println!("  slope d(ext)/d(ΔLk)  {} nm/turn", sig6(p.slope_nm_per_turn));
             if let Some(r) = p.radius_nm {
-                println!("  helix radius r       {r} nm");
+                println!("  helix radius r       {} nm", sig6(r));
             }
             if let Some(a) = p.pitch_angle_deg {
-                println!("  pitch angle α        {a}°");
+                println!("  pitch angle α        {}°", sig6(a));
             }
             if p.branch == Branch::Plectoneme {
-                println!("  plectoneme turns m   {}", p.plectoneme_turns);
-                println!("  plectoneme length    {} nm", p.plectoneme_length_nm);
+                println!("  plectoneme turns m   {}", sig6(p.plectoneme_turns));
+                println!("  plectoneme length    {} nm", sig6(p.plectoneme_length_nm));
             }
             print_named(
                 "terms (pN·nm)",
@@ -565,7 +565,7 @@ fn solve_cmd(args: &SolveArgs) -> Result<(), Failure> {
         match (stable, curve.points.len()) {
             (Some(s), 2) => {
                 let g: Vec<f64> = curve.points.iter().map(|p| p.free_energy_pn_nm).collect();
-                println!("\nstable: {s} (free energies differ by {} pN·nm)", (g[0] - g[1]).abs());
+                println!("\nstable: {s} (free energies differ by {} pN·nm)", sig6((g[0] - g[1]).abs()));
             }
             (Some(s), _) => println!("\nstable: {s} (the only branch here)"),
             _ => {}
@@ -651,9 +651,9 @@ fn print_named(title: &str, empty: &str, list: &[(String, f64)], sci: bool) {
     println!("  {title}");
     for (k, v) in list {
         if sci {
-            println!("    {k:<34} {v:e}");
+            println!("    {k:<34} {v:.2e}");
         } else {
-            println!("    {k:<34} {v}");
+            println!("    {k:<34} {}", sig6(*v));
         }
     }
 }

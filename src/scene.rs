@@ -117,8 +117,13 @@ pub enum SceneError {
     },
     /// A value of the wrong type, an unknown construction or term name, and similar: the deserializer's
     /// message, where it happened.
-    #[error("invalid value at line {line}, column {col}: {message}")]
+    #[error(
+        "invalid value{} at line {line}, column {col}: {message}",
+        if key.is_empty() { String::new() } else { format!(" of `{key}`") }
+    )]
     Type {
+        /// The dotted key whose value it is (empty where the line names none).
+        key: String,
         /// 1-based line.
         line: usize,
         /// 1-based column.
@@ -643,8 +648,25 @@ pub fn parse(text: &str) -> Result<Scene, SceneError> {
                 return SceneError::UnknownKey { key: key.clone(), line: Some(line), valid: valid.clone() };
             }
         }
-        SceneError::Type { line, col, message }
+        SceneError::Type { key: key_at(text, line), line, col, message }
     })
+}
+
+/// The dotted key assigned on 1-based `line` of a scene's text: `section.key` from the line's `key = …` and the
+/// last `[section]` header above it (empty if the line assigns none).
+fn key_at(text: &str, line: usize) -> String {
+    let lines: Vec<&str> = text.lines().collect();
+    let Some(here) = lines.get(line.wrapping_sub(1)) else { return String::new() };
+    let Some((leaf, _)) = here.split_once('=') else { return String::new() };
+    let leaf = leaf.trim();
+    let section = lines[..line - 1]
+        .iter()
+        .rev()
+        .find_map(|l| l.trim().strip_prefix('[').and_then(|r| r.strip_suffix(']')).map(str::trim));
+    match section {
+        Some(sec) if !sec.is_empty() => format!("{sec}.{leaf}"),
+        _ => leaf.to_string(),
+    }
 }
 
 /// Apply one override `KEY=VALUE` to a document. KEY is a dotted scene key (`dna.length_nm`, `name`);
@@ -739,6 +761,13 @@ pub fn load(text: &str, overrides: &[String]) -> Result<Scene, SceneError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_wrong_type_names_its_key() {
+        let e = parse("name = \"x\"\n[dna]\nlength_nm = \"long\"\n").unwrap_err();
+        assert!(matches!(&e, SceneError::Type { key, line: 3, .. } if key == "dna.length_nm"), "{e:?}");
+        assert!(e.to_string().contains("`dna.length_nm`"), "{e}");
+    }
 
     #[test]
     fn line_col_counts_from_one() {

@@ -91,3 +91,33 @@ pub fn family_label(key: &str, v: f64) -> String {
         _ => format!("{} = {v}", key.rsplit('.').next().unwrap_or_default()),
     }
 }
+
+/// A number to 6 significant digits for the human summaries (the JSON keeps full precision): fixed-point for
+/// 1e-4 ≤ |v| < 1e6 and 0, scientific otherwise.
+pub fn sig6(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let a = v.abs();
+    if (1e-4..1e6).contains(&a) {
+        let decimals = (5 - a.log10().floor() as i32).max(0) as usize;
+        format!("{v:.decimals$}")
+    } else {
+        format!("{v:.5e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sig6;
+
+    #[test]
+    fn six_significant_digits() {
+        assert_eq!(sig6(-314.905173193461), "-314.905");
+        assert_eq!(sig6(17.00479835742159), "17.0048");
+        assert_eq!(sig6(1000.0), "1000.00");
+        assert_eq!(sig6(0.0), "0");
+        assert_eq!(sig6(9.1e-38), "9.10000e-38");
+        assert_eq!(sig6(0.000123456789), "0.000123457");
+    }
+}
