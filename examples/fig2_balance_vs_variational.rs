@@ -58,10 +58,10 @@ fn opt(v: Option<f64>, prec: usize) -> String {
     v.map_or_else(|| "—".into(), |x| format!("{x:.prec$}"))
 }
 
-/// One table row.
-fn print_row(f: f64, l: f64, name: &str, dlk: f64, e: &Equilibrium, g_straight: Option<f64>) {
-    println!(
-        "{f:>5} {l:>6} {name:>12} {dlk:>6.1} {:>8.4} {:>7.3} {:>8.4} {:>8.2} {:>8.4} {:>10.4} {:>8.2} {:>10.4} {:>10}",
+/// The observables of a row, in the order of both tables: r (nm), α (°), m, 2L2 (nm), M3, dG/dΔLk/2π (pN·nm),
+/// extension (nm), G (pN·nm).
+fn observables(e: &Equilibrium) -> [f64; 8] {
+    [
         e.radius_nm.unwrap_or(f64::NAN),
         e.pitch_angle_rad.unwrap_or(f64::NAN).to_degrees(),
         e.plectoneme_turns,
@@ -70,6 +70,16 @@ fn print_row(f: f64, l: f64, name: &str, dlk: f64, e: &Equilibrium, g_straight: 
         e.link_torque_pn_nm,
         e.extension_nm,
         e.free_energy_pn_nm,
+    ]
+}
+
+/// One table row.
+fn print_row(f: f64, l: f64, name: &str, dlk: f64, e: &Equilibrium, g_straight: Option<f64>) {
+    let [r, a, m, lp, m3, tl, ext, g] = observables(e);
+    // (no helix, no radius: the plain end loop)
+    let (r, a) = (opt(Some(r).filter(|v| v.is_finite()), 4), opt(Some(a).filter(|v| v.is_finite()), 3));
+    println!(
+        "{f:>5} {l:>6} {name:>12} {dlk:>6.1} {r:>8} {a:>7} {m:>8.4} {lp:>8.2} {m3:>8.4} {tl:>10.4} {ext:>8.2} {g:>10.4} {:>10}",
         opt(g_straight, 4),
     );
 }
@@ -77,21 +87,12 @@ fn print_row(f: f64, l: f64, name: &str, dlk: f64, e: &Equilibrium, g_straight: 
 /// One CSV row: `key` = (F, L, method, ΔLk).
 fn csv_row(csv: &mut String, key: (f64, f64, &str, f64), e: &Equilibrium, g_straight: Option<f64>, res: f64) {
     let (f, l, name, dlk) = key;
-    writeln!(
-        csv,
-        "{f},{l},{name},{dlk},{},{},{},{},{},{},{},{},{},{res:e},{}",
-        e.radius_nm.unwrap_or(f64::NAN),
-        e.pitch_angle_rad.unwrap_or(f64::NAN).to_degrees(),
-        e.plectoneme_turns,
-        e.plectoneme_length_nm,
-        e.torque_pn_nm,
-        e.link_torque_pn_nm,
-        e.extension_nm,
-        e.free_energy_pn_nm,
-        g_straight.map(|g| g.to_string()).unwrap_or_default(),
-        e.iterations
-    )
-    .expect("writing to a String");
+    // (empty where there is no helix)
+    let values: Vec<String> =
+        observables(e).iter().map(|v| if v.is_finite() { v.to_string() } else { String::new() }).collect();
+    let gs = g_straight.map(|g| g.to_string()).unwrap_or_default();
+    writeln!(csv, "{f},{l},{name},{dlk},{},{gs},{res:e},{}", values.join(","), e.iterations)
+        .expect("writing to a String");
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -163,8 +164,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         print_row(f, l, "min G", dlk, &e, gs);
                         let shape = glued::shape(&m, &e)?;
                         let s1 = shape.s1_nm / m.lambda_nm();
-                        let eq25 = named(&e.euler_lagrange, "pitch_angle_eq25");
-                        let eq17 = named(&e.euler_lagrange, "balance_eq17");
+                        let eq25 = named(&e.paper_closures, "pitch_angle_eq25");
+                        let eq17 = named(&e.paper_closures, "balance_eq17");
                         println!(
                             "{:>32} b = {:.4}, s1 = {:.4} λ ({} root; fold at b* = {b_fold:.4}, s1* = {s1_fold:.4} λ), \
                              eq 25 residual {eq25:.3}, eq 17 residual {eq17:.3}, KKT {:.1e}, reduced-Hessian min \
