@@ -132,16 +132,6 @@ pub struct Curve {
     pub notes: Vec<String>,
 }
 
-/// The name of the stretched part's term: Moroz–Nelson tails, or the straight elastic rod when they are off.
-fn tails_term_name(setup: &Setup) -> &'static str {
-    use crate::model::{ElasticTails, Tails, Term};
-    if Tails::included(&setup.model) {
-        Tails::NAME
-    } else {
-        ElasticTails::NAME
-    }
-}
-
 fn from_straight(s: &StraightState, setup: &Setup) -> Point {
     Point {
         turns: s.turns,
@@ -156,7 +146,7 @@ fn from_straight(s: &StraightState, setup: &Setup) -> Point {
         free_energy_pn_nm: s.free_energy_pn_nm,
         slope_nm_per_turn: s.slope_nm_per_turn,
         stable: true,
-        terms: vec![(tails_term_name(setup).into(), s.free_energy_pn_nm)],
+        terms: vec![(setup.model.tails_term_name().into(), s.free_energy_pn_nm)],
         residuals: vec![],
         paper_closures: vec![],
     }
@@ -222,12 +212,10 @@ impl<'a> PlectonemeBranch<'a> {
             _ => Start::Prepared(self.prepared),
         };
         if s.construction == Construction::Glued && s.glued_closure == GluedClosure::FreeEnergy {
-            // continuation: from the minimizer one step before (within a turn), else from the family's grid
+            // continuation: from the minimizer one step before (within a turn; `glued::minimize` also starts from
+            // the family's samples and keeps the lower minimum), else from the samples alone
             let near = self.last.as_ref().filter(|(n, _)| (n - turns.abs()).abs() <= 1.0);
-            let e = match near.map(|(_, x)| s.minimize(turns, Start::Warm(x.clone()))) {
-                Some(Ok(e)) => e,
-                _ => s.minimize(turns, start)?,
-            };
+            let e = s.minimize(turns, near.map_or(start, |(_, x)| Start::Warm(x.clone())))?;
             self.last = Some((turns.abs(), e.x.clone()));
             return Ok(from_equilibrium(&e));
         }

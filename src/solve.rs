@@ -6,7 +6,7 @@ use crate::constructions::glued::{self, closures::ClosureHelix};
 use crate::constructions::marko::{self, MarkoPlateau};
 use crate::constructions::{straight, Construction, Equilibrium, GluedClosure};
 use crate::error::{DomainError, ParameterError, SolveError};
-use crate::model::{EndLoop, Model, Tails, Term};
+use crate::model::{EndLoop, Model, Term};
 use crate::numerics::SqpOptions;
 
 /// Where the plectonemic minimizer of a curve starts at each turn (`[solver] start`).
@@ -190,7 +190,7 @@ impl Setup {
     /// The straight state at ΔLk as an [`Equilibrium`] (closed form; its torque is dG/dΔLk/2π exactly).
     pub fn straight(&self, turns: f64) -> Result<Equilibrium, SolveError> {
         let s = straight::state(&self.model, turns)?;
-        let name = if Tails::included(&self.model) { Tails::NAME } else { crate::model::ElasticTails::NAME };
+        let name = self.model.tails_term_name();
         Ok(Equilibrium {
             unknowns: vec![("torque_pn_nm".into(), s.torque_pn_nm)],
             torque_pn_nm: s.torque_pn_nm,
@@ -211,7 +211,7 @@ impl Setup {
     fn marko(&self, plateau: &MarkoPlateau, turns: f64) -> Result<Equilibrium, SolveError> {
         let m = &self.model;
         let s = marko::state(m, plateau, self.plectoneme_twist_nm, turns)?;
-        let name = if Tails::included(m) { Tails::NAME } else { crate::model::ElasticTails::NAME };
+        let name = m.tails_term_name();
         Ok(Equilibrium {
             unknowns: vec![("plectoneme_fraction".into(), s.plectoneme_fraction)],
             torque_pn_nm: s.torque_pn_nm,

@@ -256,6 +256,15 @@ impl Model {
         self.total(&unit)
     }
 
+    /// The name of the tails' term: Moroz–Nelson's, or the straight elastic rod's without the `tails` term.
+    pub fn tails_term_name(&self) -> &'static str {
+        if Tails::included(self) {
+            Tails::NAME
+        } else {
+            ElasticTails::NAME
+        }
+    }
+
     /// The tails' free energy per length at fixed link f = g + τω (pN): the tails' term at unit length.
     pub fn tails_free_energy<D: DualNum<f64> + Copy>(&self, tau: D) -> Result<D, SolveError> {
         let unit = State {

@@ -16,7 +16,7 @@ use argmin::core::{
     CostFunction, Error as ArgminError, Executor, IterState, Problem, Solver, State, TerminationReason, KV,
 };
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
-use num_dual::{gradient, hessian, jacobian, DualNum};
+use num_dual::{hessian, jacobian, DualNum};
 
 /// A constrained problem in N variables with M equality constraints, written once over dual numbers.
 pub trait ConstrainedProblem<const N: usize, const M: usize> {
@@ -90,13 +90,32 @@ struct Local<const N: usize, const M: usize> {
     h: SMatrix<f64, N, N>,
 }
 
+/// G, ∇G, c and ∂c/∂x at x from one first-order dual evaluation of `objective_and_constraints` (a problem whose
+/// objective and constraints share work, such as one end loop, does that work once).
+#[allow(clippy::type_complexity)]
+fn first_order<P: ConstrainedProblem<N, M>, const N: usize, const M: usize>(
+    p: &P,
+    x: &SVector<f64, N>,
+) -> Result<(f64, SVector<f64, N>, SVector<f64, M>, SMatrix<f64, M, N>), SolveError> {
+    let (v, d) = jacobian(
+        |y| {
+            let (g, c) = p.objective_and_constraints(&y)?;
+            Ok::<_, SolveError>(DVector::from_iterator(M + 1, std::iter::once(g).chain(c.iter().copied())))
+        },
+        x,
+    )?;
+    let g = SVector::<f64, N>::from_fn(|k, _| d[(0, k)]);
+    let c = SVector::<f64, M>::from_fn(|i, _| v[i + 1]);
+    let j = SMatrix::<f64, M, N>::from_fn(|i, k| d[(i + 1, k)]);
+    Ok((v[0], g, c, j))
+}
+
 fn local<P: ConstrainedProblem<N, M>, const N: usize, const M: usize>(
     p: &P,
     x: &SVector<f64, N>,
     lambda: &SVector<f64, M>,
 ) -> Result<Local<N, M>, SolveError> {
-    let (g0, g) = gradient(|v| p.objective(&v), x)?;
-    let (c, j) = jacobian(|v| p.constraints(&v), x)?;
+    let (g0, g, c, j) = first_order(p, x)?;
     let (_, _, h) = hessian(
         |v| {
             let (mut l, cv) = p.objective_and_constraints(&v)?;
@@ -210,8 +229,7 @@ fn merit<P: ConstrainedProblem<N, M>, const N: usize, const M: usize>(
     x: &SVector<f64, N>,
     mu: f64,
 ) -> Option<f64> {
-    let g = p.objective(x).ok()?;
-    let c = p.constraints(x).ok()?;
+    let (g, c) = p.objective_and_constraints(x).ok()?;
     let v = g + mu * c.abs().sum();
     v.is_finite().then_some(v)
 }
@@ -334,8 +352,7 @@ pub fn minimize<P: ConstrainedProblem<N, M>, const N: usize, const M: usize>(
     }
     // Least-squares multipliers at the start: min ‖g + Jᵀλ‖.
     // (first derivatives only: the solver's first iteration forms the Hessian with these multipliers)
-    let (_, g0) = gradient(|v| problem.objective(&v), &x0)?;
-    let (_, j0) = jacobian(|v| problem.constraints(&v), &x0)?;
+    let (_, g0, _, j0) = first_order(problem, &x0)?;
     let lambda0 =
         (j0 * j0.transpose()).try_inverse().map(|inv| -(inv * j0 * g0)).unwrap_or_else(SVector::zeros);
     let solver = Sqp { options, lambda: lambda0, mu: 1.0, last: None, next: None };
@@ -367,8 +384,7 @@ pub fn minimize<P: ConstrainedProblem<N, M>, const N: usize, const M: usize>(
     let (second_order, gradient, jacobian) = match &res.solver.next {
         Some((xn, l)) if *xn == x => (Some((l.h, l.j)), l.g, l.j),
         _ => {
-            let (_, g) = gradient(|v| problem.objective(&v), &x)?;
-            let (_, j) = jacobian(|v| problem.constraints(&v), &x)?;
+            let (_, g, _, j) = first_order(problem, &x)?;
             (None, g, j)
         }
     };

@@ -18,7 +18,7 @@ use crate::error::{DomainError, SolveError};
 use crate::model::{Electrostatics, Entropy, HelixBending, Model, State, Term};
 use crate::numerics::newton;
 use nalgebra::SVector;
-use num_dual::{first_derivative, Dual, Dual64, DualNum, DualSVec64};
+use num_dual::{first_derivative, Dual, DualNum, DualSVec64};
 
 /// The closure's equation at the cut, dimensionless (the thermal part of eq 24 included for the variational
 /// closure when the model has entropy or electrostatics).
@@ -233,21 +233,18 @@ pub fn solve(model: &Model, turns: f64, closure: GluedClosure) -> Result<Equilib
         .lu()
         .solve(&SVector::<f64, 5>::from([0.0, 0.0, 1.0, 0.0, 0.0]))
         .ok_or_else(|| SolveError::Internal("singular Jacobian in the glued slope".into()))?;
-    let (_, dz) = num_dual::gradient(
+    // the extension and G along the closure's branch (dy/dΔLk), from one dual evaluation; a closure's state is not
+    // a minimum of G, so dG/dΔLk is ∇G·dy, not a multiplier
+    let (_, d) = num_dual::jacobian(
         |v: SVector<_, 5>| {
-            model.extension(&configuration(model, [v[0], v[1] * ELL_SCALE, v[2], v[3], v[4] * lt])?.1)
+            let (_, st) = configuration(model, [v[0], v[1] * ELL_SCALE, v[2], v[3], v[4] * lt])?;
+            Ok::<_, SolveError>(SVector::from([model.extension(&st)?, model.total(&st)?]))
         },
         &y,
     )?;
-    e.slope_nm_per_turn = turns.signum() * dz.dot(&dy);
-    // a closure's state is not a minimum of G: dG/dΔLk along the closure's branch, exact (∇G·dy)
-    let (_, dg) = num_dual::gradient(
-        |v: SVector<_, 5>| {
-            model.total(&configuration(model, [v[0], v[1] * ELL_SCALE, v[2], v[3], v[4] * lt])?.1)
-        },
-        &y,
-    )?;
-    e.link_torque_pn_nm = turns.signum() * dg.dot(&dy) / (2.0 * std::f64::consts::PI);
+    let (dz, dg) = (d.row(0), d.row(1));
+    e.slope_nm_per_turn = turns.signum() * dz.dot(&dy.transpose());
+    e.link_torque_pn_nm = turns.signum() * dg.dot(&dy.transpose()) / (2.0 * std::f64::consts::PI);
     report(model, &mut e, &cut, u, true)?;
     e.closure_residuals.push((closure_name(model, closure).to_string(), residual(model, closure, &cut)?));
     e.constraint_residual = rep.residual;
@@ -264,17 +261,17 @@ pub fn homoclinic(model: &Model, h: &ClosureHelix, turns: f64) -> Result<Equilib
     let n = crate::constructions::nonzero_turns("glued::closures::homoclinic", turns)?;
     let q = |lp| SVector::from([h.torque_pn_nm, lp, h.radius_nm, h.pitch_angle_rad, h.torque_pn_nm]);
     // a quantity of the state and its derivative in Lp (the only unknown left)
-    type Quantity<'a> = &'a dyn Fn(&State<Dual64>) -> Result<Dual64, SolveError>;
-    let along = |lp: f64, f: Quantity| {
-        first_derivative(
-            |v| {
-                let x = q(0.0).map(Dual::from_re);
-                f(&coexistence::state(model, &SVector::from([x[0], v, x[2], x[3], x[4]]))?)
-            },
-            lp,
-        )
-    };
-    let (k0, dk) = along(0.0, &|s| model.link(s))?;
+    // the link, the extension and G are linear in Lp at fixed torque and helix (tails L − Lp, helices Lp, one
+    // loop): their values at Lp = 0 and their slopes, from one dual evaluation
+    let (v0, d) = num_dual::jacobian(
+        |v: SVector<DualSVec64<1>, 1>| {
+            let x = q(0.0).map(DualSVec64::<1>::from_re);
+            let st = coexistence::state(model, &SVector::from([x[0], v[0], x[2], x[3], x[4]]))?;
+            Ok::<_, SolveError>(SVector::from([model.link(&st)?, model.extension(&st)?, model.total(&st)?]))
+        },
+        &SVector::from([0.0]),
+    )?;
+    let (k0, dk, dz, dg) = (v0[0], d[(0, 0)], d[(1, 0)], d[(2, 0)]);
     let lp = (n - k0) / dk;
     if !(lp > 0.0 && lp < model.dna.length_nm) {
         return Err(SolveError::Domain(DomainError::new(
@@ -288,9 +285,7 @@ pub fn homoclinic(model: &Model, h: &ClosureHelix, turns: f64) -> Result<Equilib
     let mut e = Equilibrium::observe(model, Construction::Glued, turns, &st, true)?
         .with_positive_extension("glued::closures::homoclinic")?;
     e.glued_closure = Some(h.closure);
-    let (_, dz) = along(lp, &|s| model.extension(s))?;
     e.slope_nm_per_turn = turns.signum() * dz / dk;
-    let (_, dg) = along(lp, &|s| model.total(s))?;
     e.link_torque_pn_nm = turns.signum() * dg / dk / (2.0 * std::f64::consts::PI);
     let cut = Cut::new(h.b, ELL_HOMOCLINIC, h.s1_nm / model.lambda_nm())?;
     let l1 = (model.dna.length_nm - lp) / model.lambda_nm();

@@ -458,15 +458,8 @@ pub(crate) fn report(
     finite_loop: bool,
 ) -> Result<(), SolveError> {
     let lam = model.lambda_nm();
-    let [b, ell, s1, m, l1] = u;
-    let values = [
-        s1 * lam,
-        cut.end_loop.z1(),
-        ell,
-        e.torque_pn_nm.signum() * b * model.torque_unit_pn_nm(),
-        m,
-        l1 * lam,
-    ];
+    let [_, ell, s1, m, l1] = u;
+    let values = [s1 * lam, cut.end_loop.z1(), ell, e.torque_pn_nm, m, l1 * lam];
     e.unknowns = UNKNOWNS.iter().zip(values).map(|(n, v)| (n.to_string(), v)).collect();
     // the equations of this state (≈ 0): the tangency, the loop's ends (a finite loop), the closure that made it
     let lt = model.dna.length_nm / lam;
