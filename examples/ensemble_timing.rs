@@ -4,7 +4,8 @@
 //! * the ensemble over the same turns (`ensemble::sweep::turns_sweep`: its set-up, every point, the
 //!   transitions), on one thread and on all cores;
 //! * the ensemble with the `direct` reference quadrature, on all cores;
-//! * the whole `compute_plan` with `[model] ensemble = true` (the sharp curve and the ensemble), on all cores.
+//! * the whole `compute_plan` without and with `[model] ensemble = true` (the sharp curve alone, and the sharp curve
+//!   with the ensemble beside it), on all cores.
 //!
 //! `cargo run --release --example ensemble_timing -- [RUNS]` (default 20) prints a markdown table.
 use plectoneme::curve::{compute, compute_plan};
@@ -37,6 +38,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (setup, _) = scene::load(text, &[])?.build()?;
     let (esetup, mut plan) = scene::load(text, &["model.ensemble=true".into()])?.build()?;
     plan.values = turns.clone();
+    let (_, mut splan) = scene::load(text, &[])?.build()?;
+    splan.values = turns.clone();
     let model = setup.model;
     let one = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
     let grid = EnsembleOptions::default();
@@ -65,6 +68,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             format!("ensemble (`direct`), {cores} threads"),
             time(runs.div_ceil(4), || {
                 std::hint::black_box(turns_sweep(&model, direct, &turns));
+            }),
+        ),
+        (
+            format!("sharp (`compute_plan`, ensemble = false), {cores} threads"),
+            time(runs, || {
+                std::hint::black_box(compute_plan(&setup, &splan, &mut |_| {}));
             }),
         ),
         (

@@ -1183,16 +1183,27 @@ fn explain(scene: &Setup, curve: &mut Curve) {
 /// The curve a scene's sweep asks for ([`Scene::build`](crate::scene::Scene::build)'s plan): [`compute`] over
 /// its turns, or [`compute_force_sweep`] over its forces at its fixed turns.
 pub fn compute_plan(setup: &Setup, plan: &crate::scene::Plan, progress: &mut dyn FnMut(usize)) -> Curve {
-    let mut curve = match plan.axis {
-        Axis::Turns => compute(setup, &plan.values, progress),
-        Axis::Force => compute_force_sweep(setup, plan.at_turns, &plan.values, progress),
-    };
-    if let Some(options) = setup.ensemble {
-        curve.ensemble = Some(match plan.axis {
-            Axis::Turns => crate::ensemble::sweep::turns_sweep(&setup.model, options, &plan.values),
-            Axis::Force => crate::ensemble::sweep::force_sweep(setup, options, plan.at_turns, &plan.values),
-        });
-    }
+    // the ensemble (if asked for) is independent of the sharp curve: it runs on the thread pool while this thread
+    // computes the sharp curve (which reports the progress)
+    let mut ensemble = None;
+    let mut curve = rayon::in_place_scope(|scope| {
+        if let Some(options) = setup.ensemble {
+            let ensemble = &mut ensemble;
+            scope.spawn(move |_| {
+                *ensemble = Some(match plan.axis {
+                    Axis::Turns => crate::ensemble::sweep::turns_sweep(&setup.model, options, &plan.values),
+                    Axis::Force => {
+                        crate::ensemble::sweep::force_sweep(setup, options, plan.at_turns, &plan.values)
+                    }
+                });
+            });
+        }
+        match plan.axis {
+            Axis::Turns => compute(setup, &plan.values, progress),
+            Axis::Force => compute_force_sweep(setup, plan.at_turns, &plan.values, progress),
+        }
+    });
+    curve.ensemble = ensemble;
     curve
 }
 

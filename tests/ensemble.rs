@@ -592,9 +592,26 @@ fn the_extension_distribution_is_bimodal_only_in_the_hopping_window() {
     // the other's tail: a few % of the separation (measured 57.6 vs 58.9 nm, 2.1%)
     assert!(((hi - lo) / jump - 1.0).abs() < 0.05);
     // the upper maximum is the straight level, the lower the plectonemic one
-    assert!(lo < z_p + 0.1 * jump && hi > pt.straight().unwrap().extension_mean_nm - 0.1 * jump);
-    // a real minimum between them (measured 0.52 of the lower maximum)
+    assert!(lo < z_p + 0.1 * jump && hi > pt.straight().unwrap().extension_mean_nm - 0.1 * jump); // a real minimum between them (measured 0.52 of the lower maximum)
     assert!(dip < 0.75 * mx[0].1.min(mx[1].1));
+    // the transition's own P = ½ (Newton from a Hermite start) is this one, and its peak separation (maxima bracketed
+    // on 101 points, refined by Newton on dp/dz = 0) lies within the 2001-point grid's quantization of its maxima:
+    // each grid maximum is within half a spacing of the true one, so the separations differ by at most a spacing
+    let points: Vec<EnsemblePoint> = (0..=12).map(|i| ens.at(16.0 + 0.25 * i as f64).unwrap()).collect();
+    let (found, notes) = transitions(&ens, &points);
+    assert!(notes.is_empty(), "{notes:?}");
+    let t = found[0];
+    let d = pt.distribution(2001);
+    let spacing = d[1].0 - d[0].0;
+    let separation = t.peak_separation_nm.expect("two maxima at P = ½");
+    println!(
+        "transition: P = ½ at {:.12} turns, peak separation {separation:.6} nm (2001-point grid: {:.6} ± {spacing:.3})",
+        t.turns_at_half,
+        hi - lo
+    );
+    // both P = ½ points are Newton roots to |P − ½| ≤ 1e-12, with dP/dΔLk ≈ 1.9 per turn: 1e-11 turns apart at most
+    assert!((t.turns_at_half - k_half).abs() < 1e-11, "{} vs {k_half}", t.turns_at_half);
+    assert!((separation - (hi - lo)).abs() <= spacing, "{separation} vs {}", hi - lo);
     let mut seen = [0usize; 2];
     for i in 0..=40 {
         let k = 12.0 + 0.25 * i as f64;

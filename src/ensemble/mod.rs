@@ -19,8 +19,9 @@ use crate::constructions::straight;
 use crate::error::{DomainError, ParameterError, SolveError};
 use crate::model::{EndLoop, Model, Params, State, Term};
 use crate::numerics::bracketed_root;
-use crate::numerics::quadrature::gauss_legendre_32;
+use crate::numerics::quadrature::{gauss_legendre_32, gauss_legendre_for_widths};
 use num_dual::{Dual, Dual64, DualNum};
+use rayon::prelude::*;
 use std::f64::consts::PI;
 
 pub mod helix_table;
@@ -36,6 +37,9 @@ const CUT: f64 = 30.0;
 const NEGLIGIBLE: f64 = 40.0;
 /// The most weight (a fraction of Z) of configurations outside the model a point may cut and still be reported.
 const OUTSIDE: f64 = 1e-6;
+/// The torque grid's spacing in widths σ of the narrowest integrand: the trapezoidal rule's error on a Gaussian,
+/// e^{−2π²σ²/h²}, is then e^{−30.8}.
+const GRID_SPACING: f64 = 1.0 / 1.25;
 
 /// How the ensemble counts states (`[model] ensemble_*` in a scene).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -70,12 +74,14 @@ pub enum Quadrature {
     /// The default: the per-torque quantities (tails, loop, helix) computed once per model on a uniform torque
     /// grid of spacing the narrowest integrand's width over 1.25, shared by every ΔLk and n; the trapezoidal rule on
     /// it (its error falls as e^{−2π²σ²/h²}, below e^{−30} here), and where a state is cut by Lp = 0 or Lp = L
-    /// with weight, the 32-point Gauss–Legendre rule over the cut window with the quantities interpolated
-    /// (degree 7) from the grid.
+    /// with weight, a Gauss–Legendre rule over the cut window (its order set by the window's width,
+    /// [`gauss_legendre_for_widths`]) with the quantities interpolated (degree 7) from the grid. Against 96-point
+    /// rules on the model: 3e-12 in P at 3 pN, 4e-10 at 1 pN (`docs/model.md` §7).
     #[default]
     Grid,
     /// The reference: the 32-point Gauss–Legendre rule over each state's window with the model evaluated at every
-    /// node (4–6 × slower for a curve; with every state integrated the two agree to 3e-12 in P, `tests/ensemble.rs`).
+    /// node (6–8 × slower for a curve; with every state integrated the two agree to 3e-12 in P at 3 pN,
+    /// `tests/ensemble.rs`).
     Direct,
 }
 
@@ -201,15 +207,22 @@ pub struct EnsemblePoint {
 impl EnsemblePoint {
     /// The probability density of the extension at z (per nm): the mixture of [`Self::components`].
     pub fn extension_density(&self, z_nm: f64) -> f64 {
+        self.extension_density_slopes(z_nm)[0]
+    }
+
+    /// The density at z and its first two derivatives in z: [p (per nm), dp/dz (per nm²), d²p/dz² (per nm³)].
+    pub fn extension_density_slopes(&self, z_nm: f64) -> [f64; 3] {
         // components below 1e-15 of the total do not change the density in f64
-        self.components
-            .iter()
-            .filter(|c| c.weight > 1e-15)
-            .map(|c| {
-                let s = c.std_nm.max(1e-9);
-                c.weight * (-0.5 * ((z_nm - c.extension_nm) / s).powi(2)).exp() / (s * (2.0 * PI).sqrt())
-            })
-            .sum()
+        let mut out = [0.0; 3];
+        for c in self.components.iter().filter(|c| c.weight > 1e-15) {
+            let s = c.std_nm.max(1e-9);
+            let u = (z_nm - c.extension_nm) / s;
+            let p = c.weight * (-0.5 * u * u).exp() / (s * (2.0 * PI).sqrt());
+            out[0] += p;
+            out[1] -= p * u / s;
+            out[2] += p * (u * u - 1.0) / (s * s);
+        }
+        out
     }
 
     /// The density on `bins` points spanning every component's mean ± 4 standard deviations: (z in nm, density
@@ -264,6 +277,79 @@ struct Grid {
     lo: f64,
     h: f64,
     locals: Vec<Local<Dual<Dual64, f64>>>,
+    /// [`combine`] at each grid torque in its affine form.
+    affine: Vec<Affine>,
+    /// The same as flat rows (8 quantities × their 4 parts), for interpolation.
+    rows: Vec<[f64; ROW]>,
+}
+
+/// [`combine`]'s (Lp, G, z) at one torque as affine functions of ΔLk = k and n, which they are (the link is
+/// linear in both, and G and z are linear in Lp, n and k): each part is a + k·b + n·c, with a combine at
+/// (k, n) = (0, 0) and b, c its exact derivatives in k and n (combine on a dual number in each; differences of
+/// combine would lose ε·|L·g| in b, times k). Parts: Lp and z on the nested dual (re, ∂/∂F, ∂/∂τ, ∂²/∂F∂τ) and G
+/// (re, ∂/∂F).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Affine {
+    a: [f64; AFFINE],
+    b: [f64; AFFINE],
+    c: [f64; AFFINE],
+}
+
+/// The parts of [`Affine`].
+const AFFINE: usize = 10;
+
+impl Affine {
+    /// The decomposition of combine at the quantities q, torque τ and molecule length L.
+    fn new(q: &Local<Dual<Dual64, f64>>, t: Dual<Dual64, f64>, l: Dual<Dual64, f64>) -> Self {
+        type Part = Dual<Dual64, f64>;
+        let flat = |lp: Part, g: Part, z: Part| -> [f64; AFFINE] {
+            [
+                lp.re.re, lp.re.eps, lp.eps.re, lp.eps.eps, g.re.re, g.re.eps, z.re.re, z.re.eps, z.eps.re,
+                z.eps.eps,
+            ]
+        };
+        // combine at k = n = 0 on a dual number whose ε-part is ∂/∂k (k seeded) or ∂/∂n (n seeded)
+        let lifted = Local::from_fields(q.fields().map(Dual::from_re));
+        let (tt, ll) = (Dual::from_re(t), Dual::from_re(l));
+        let (one, zero) = (Dual::new(Part::from(0.0), Part::from(1.0)), Dual::from_re(Part::from(0.0)));
+        let (lp, g, z) = combine_count(&lifted, tt, zero, one, ll);
+        let (lp_n, g_n, z_n) = combine_count(&lifted, tt, one, zero, ll);
+        Self {
+            a: flat(lp.re, g.re, z.re),
+            b: flat(lp.eps, g.eps, z.eps),
+            c: flat(lp_n.eps, g_n.eps, z_n.eps),
+        }
+    }
+
+    /// The parts at (k, n).
+    fn at(&self, k: f64, n: usize) -> [f64; AFFINE] {
+        let nf = n as f64;
+        std::array::from_fn(|i| self.a[i] + k * self.b[i] + nf * self.c[i])
+    }
+
+    /// Lp's real part at (k, n).
+    fn lp(&self, k: f64, n: usize) -> f64 {
+        self.a[0] + k * self.b[0] + n as f64 * self.c[0]
+    }
+}
+
+/// The parts of a grid point's quantities: 8 quantities, each re, ∂/∂F, ∂/∂τ, ∂²/∂F∂τ.
+const ROW: usize = 32;
+
+/// A grid point's quantities as one flat row.
+fn row(q: &Local<Dual<Dual64, f64>>) -> [f64; ROW] {
+    let f = q.fields();
+    std::array::from_fn(|c| {
+        let e = f[c / 4];
+        [e.re.re, e.re.eps, e.eps.re, e.eps.eps][c % 4]
+    })
+}
+
+/// The inverse of [`row`].
+fn unrow(r: &[f64; ROW]) -> Local<Dual<Dual64, f64>> {
+    Local::from_fields(std::array::from_fn(|i| {
+        Dual::new(Dual64::new(r[4 * i], r[4 * i + 1]), Dual64::new(r[4 * i + 2], r[4 * i + 3]))
+    }))
 }
 
 /// The ensemble of one model: its coexistence phase and helix table, built once, then any ΔLk.
@@ -276,11 +362,12 @@ pub struct Ensemble {
     table_error: Option<(f64, f64)>,
 }
 
-/// One quadrature node (or the straight state's point) on any dual type.
+/// One quadrature node (or the straight state's point) on any dual type D, its log-weight on W
+/// ([`LogWeight`]).
 #[derive(Debug, Clone, Copy)]
-struct Node<D> {
+struct Node<D, W = D> {
     /// −G/θ + ln Ω + ln|dLp/dτ|.
-    logw: D,
+    logw: W,
     /// Lp (for the straight state: the link residual L·ω/2π − ΔLk), and its τ-derivative.
     lp: D,
     lp_tau: D,
@@ -290,6 +377,34 @@ struct Node<D> {
     tau: D,
     /// ω_h − ω (rad/nm; 0 for the straight state).
     link_gap: D,
+}
+
+/// The type of a node's log-weight: the node's own dual type, for ln Z and its derivatives
+/// ([`Ensemble::log_partition`]), or f64, for the observables, which take the partials of z and Lp at fixed τ but
+/// not those of the weight ([`Ensemble::at`]).
+trait LogWeight<D>: DualNum<f64> + Copy {
+    /// The log-weight from its value on D.
+    fn of(d: D) -> Self;
+}
+
+impl<D: DualNum<f64> + Copy> LogWeight<D> for D {
+    fn of(d: D) -> D {
+        d
+    }
+}
+
+impl LogWeight<Dual64> for f64 {
+    fn of(d: Dual64) -> f64 {
+        d.re
+    }
+}
+
+impl<D: Copy> Node<D> {
+    /// The node with its log-weight on W.
+    fn weighted<W: LogWeight<D>>(self) -> Node<D, W> {
+        let Node { logw, lp, lp_tau, z, z_tau, tau, link_gap } = self;
+        Node { logw: W::of(logw), lp, lp_tau, z, z_tau, tau, link_gap }
+    }
 }
 
 /// The quantities of a node that depend on the torque alone (not on n or ΔLk), already combined with L: the
@@ -307,11 +422,39 @@ struct Local<E> {
     excess: E,
 }
 
+impl<E: Copy> Local<E> {
+    /// The quantities in their order of declaration.
+    fn fields(&self) -> [E; 8] {
+        [
+            self.tails_link,
+            self.tails_gibbs,
+            self.zeta,
+            self.loop_link,
+            self.loop_deficit,
+            self.loop_gibbs,
+            self.gap,
+            self.excess,
+        ]
+    }
+
+    /// The inverse of [`Self::fields`].
+    fn from_fields(
+        [tails_link, tails_gibbs, zeta, loop_link, loop_deficit, loop_gibbs, gap, excess]: [E; 8],
+    ) -> Self {
+        Local { tails_link, tails_gibbs, zeta, loop_link, loop_deficit, loop_gibbs, gap, excess }
+    }
+}
+
 /// (Lp, G, z) of n plectonemes at torque τ and ΔLk = k on a molecule of length L (`docs/model.md` §7): the link
 /// fixes Lp = (2πk − L·ω − 2πn·W_loop)/(ω_h − ω), and [`fixed_lp`] gives G and z at that Lp.
 fn combine<E: DualNum<f64> + Copy>(q: &Local<E>, t: E, n: usize, k: E, l: E) -> (E, E, E) {
-    let lp = (k * (2.0 * PI) - q.tails_link - q.loop_link * n as f64) / q.gap;
-    let (g, z) = fixed_lp(q, t, n, k, l, lp);
+    combine_count(q, t, E::from(n as f64), k, l)
+}
+
+/// [`combine`] with the count n on E (for its derivative in n, [`Affine`]).
+fn combine_count<E: DualNum<f64> + Copy>(q: &Local<E>, t: E, n: E, k: E, l: E) -> (E, E, E) {
+    let lp = (k * (2.0 * PI) - q.tails_link - q.loop_link * n) / q.gap;
+    let (g, z) = fixed_lp_count(q, t, n, k, l, lp);
     (lp, g, z)
 }
 
@@ -333,20 +476,32 @@ fn force_seeded(m: &Model) -> Params<Dual64> {
 /// 2πτ·W_loop) + 2πτ·k (the Gibbs energies at torque τ plus the work of the link, equal to G at fixed link on the
 /// constraint), z = (L − Lp)·ζ − n·δ_loop.
 fn fixed_lp<E: DualNum<f64> + Copy>(q: &Local<E>, t: E, n: usize, k: E, l: E, lp: E) -> (E, E) {
-    let nf = n as f64;
-    let g = q.tails_gibbs + lp * q.excess + q.loop_gibbs * nf + t * k * (2.0 * PI);
-    let z = (l - lp) * q.zeta - q.loop_deficit * nf;
+    fixed_lp_count(q, t, E::from(n as f64), k, l, lp)
+}
+
+/// [`fixed_lp`] with the count n on E.
+fn fixed_lp_count<E: DualNum<f64> + Copy>(q: &Local<E>, t: E, n: E, k: E, l: E, lp: E) -> (E, E) {
+    let g = q.tails_gibbs + lp * q.excess + q.loop_gibbs * n + t * k * (2.0 * PI);
+    let z = (l - lp) * q.zeta - q.loop_deficit * n;
     (g, z)
 }
 
 /// A state's nodes by the grid: (phase, n, k, ln_max, neglected weight) → the nodes, `None` if negligible.
-type GridState<'a, D> =
-    &'a dyn Fn(&Phase, usize, f64, f64, &mut f64) -> Result<Option<Vec<(D, Node<D>)>>, SolveError>;
+type GridState<'a, D, W> =
+    &'a dyn Fn(&Phase, usize, f64, f64, &mut f64) -> Result<Option<Vec<(D, Node<D, W>)>>, SolveError>;
 
 /// The nodes of one state: (quadrature weight, node).
-struct StateNodes<D> {
+struct StateNodes<D, W> {
     n: usize,
-    nodes: Vec<(D, Node<D>)>,
+    nodes: Vec<(D, Node<D, W>)>,
+    /// The largest node log-weight, and each node's weight relative to it, e^{logw − best} (0 for a node cut).
+    best: f64,
+    relative: Vec<f64>,
+}
+
+/// Nodes with their log-weights on W.
+fn weighted<D: Copy, W: LogWeight<D>>(nodes: Vec<(D, Node<D>)>) -> Vec<(D, Node<D, W>)> {
+    nodes.into_iter().map(|(w, nd)| (w, nd.weighted())).collect()
 }
 
 /// Where a state's integrand is taken: [a, b] in τ, and whether each end is the state's own boundary (a: Lp = L,
@@ -378,6 +533,17 @@ fn nested<D: DualNum<f64> + Copy>(p: &Params<D>) -> Params<Dual<D, f64>> {
         live: true,
     }
 }
+
+/// n! for n ≤ 16, exact in f64.
+const FACTORIALS: [f64; 17] = {
+    let mut f = [1.0; 17];
+    let mut i = 1;
+    while i < 17 {
+        f[i] = f[i - 1] * i as f64;
+        i += 1;
+    }
+    f
+};
 
 /// ln of n! for the measure.
 fn ln_factorial(n: usize) -> f64 {
@@ -425,34 +591,36 @@ impl Ensemble {
                 // down to the lowest torque at which the helix has a minimum (below it there is no plectoneme,
                 // and the states there are curls, `Self::curl_torque`), in steps of τ*/12
                 let mut lo = t;
-                let mut start = (ph.radius_nm, ph.pitch_angle_rad);
+                let mut path = helix_table::HelixPath::new(&ph);
                 let mut below = None;
-                // a minimum from the last one's (r, α), or from a scan where that start does not converge
+                // a minimum from the path's extrapolation, or from a scan where that start does not converge
                 let minimum = |tau: f64, start: (f64, f64)| {
                     coexistence::helix_minimum(model, tau, Some(start))
                         .or_else(|_| coexistence::helix_minimum(model, tau, None))
                 };
                 while lo > 0.05 * t {
-                    match minimum(lo - t / 12.0, start) {
+                    let tau = lo - t / 12.0;
+                    match minimum(tau, path.start(tau)) {
                         Ok((_, r, a)) => {
-                            lo -= t / 12.0;
-                            start = (r, a);
+                            lo = tau;
+                            path.push(tau, r, a);
                         }
                         Err(_) => {
-                            below = Some(lo - t / 12.0);
+                            below = Some(tau);
                             break;
                         }
                     }
                 }
-                // the helix's lowest torque, bisected to τ*·1e-3 from the last minimum found (warm starts only: below the
-                // lowest torque the minimizer fails, and a scan there would only fail more slowly)
+                // the helix's lowest torque, bisected to τ*·1e-3, each minimum from the last one found (warm starts
+                // only: below the lowest torque the minimizer fails, and a scan there would only fail more slowly; no
+                // extrapolation, which overshoots towards the fold, where (r, α) go as √(τ − τ_fold))
                 if let Some(mut bad) = below {
                     while lo - bad > 1e-3 * t {
                         let mid = 0.5 * (lo + bad);
-                        match coexistence::helix_minimum(model, mid, Some(start)) {
+                        match coexistence::helix_minimum(model, mid, Some(path.last())) {
                             Ok((_, r, a)) => {
                                 lo = mid;
-                                start = (r, a);
+                                path.push(mid, r, a);
                             }
                             Err(_) => bad = mid,
                         }
@@ -461,26 +629,37 @@ impl Ensemble {
                 // the table stops τ*/20 above that torque: the helix's compliance dω_h/dτ diverges at it (a
                 // saddle-node of the minimum), where no polynomial interpolates; the plectonemic states end there
                 let limited = below.is_some();
+                // the fold lies in (bad, lo]: lo, the lowest torque with a minimum, stands for it
+                let fold = lo;
                 let mut lo = if limited { lo + t / 20.0 } else { lo.max(0.05 * t) };
                 let hi = (t + half).min(tmax * (1.0 - 1e-6));
                 let limits = (limited, hi == tmax * (1.0 - 1e-6));
                 // a torque at which the helix has no minimum: the table is narrowed towards τ* until it has
-                let mut built = HelixTable::new(model, &ph, lo, hi);
+                let fold = limited.then_some(fold);
+                let table = |lo: f64| match fold {
+                    Some(f) => HelixTable::with_fold(model, &ph, lo, hi, f),
+                    None => HelixTable::new(model, &ph, lo, hi),
+                };
+                let mut built = table(lo);
                 for _ in 0..6 {
                     if built.is_ok() {
                         break;
                     }
                     lo = 0.5 * (lo + t);
-                    built = HelixTable::new(model, &ph, lo, hi);
+                    built = table(lo);
                 }
                 match built {
                     Ok(table) => {
-                        table_error = Some(table.sampled_error(model, &ph, 4)?);
-                        // the grid's spacing: the narrowest integrand's width √(θ/C) over 1.25 (C ≤ L·max(ω′, ω_h′)),
-                        // where the trapezoidal rule's error on a Gaussian, e^{−2π²σ²/h²}, is below e^{−30}
+                        // the grid's spacing: the narrowest integrand's width √(θ/C) (C ≤ L·max(ω′, ω_h′)) times
+                        // GRID_SPACING; the grid and the table's check are independent (two threads where there are)
                         let dwh = table.at(Dual64::from(t).derivative()).1.eps;
-                        let h = (theta / (model.dna.length_nm * dw.max(dwh))).sqrt() / 1.25;
-                        let grid = Grid::new(model, &table, h)?;
+                        let h = (theta / (model.dna.length_nm * dw.max(dwh))).sqrt() * GRID_SPACING;
+                        let (error, grid) = rayon::join(
+                            || table.sampled_error(model, &ph, 4),
+                            || Grid::new(model, &table, h),
+                        );
+                        table_error = Some(error?);
+                        let grid = grid?;
                         Ok(Phase { phase: ph, table, grid, limits })
                     }
                     Err(e) => Err(e),
@@ -512,7 +691,13 @@ impl Ensemble {
         self.phase.as_ref().ok().map(|p| (p.table.lo_pn_nm, p.table.hi_pn_nm))
     }
 
-    /// The helix table's sampled error: (|Δg_h|/F, |Δω_h|/ω_h), the largest of 8 exact minima between its nodes.
+    /// The fold of the helix's minimum below the table (pN·nm: the lowest torque at which a minimum was found, to
+    /// τ*·1e-3), if the table is in u = √(τ − τ_fold) ([`HelixTable::with_fold`]).
+    pub fn table_fold_pn_nm(&self) -> Option<f64> {
+        self.phase.as_ref().ok().and_then(|p| p.table.fold_pn_nm)
+    }
+
+    /// The helix table's sampled error: (|Δg_h|/F, |Δω_h|/ω_h), the largest of 4 exact minima between its nodes.
     pub fn table_error(&self) -> Option<(f64, f64)> {
         self.table_error
     }
@@ -526,9 +711,21 @@ impl Ensemble {
         let ell = self.options.measure_length_nm;
         let nf = n as f64;
         if n <= 16 {
-            let mut v = (lp / ell).powi(n as i32 - 1) * jacobian / (ell * (1..n).product::<usize>() as f64);
+            // (Lp/ℓ)^{n−1}/(n − 1)! · ((L − Lp)/ℓ)^n/n! · jacobian/ℓ by repeated products
+            let inv = 1.0 / ell;
+            let a = lp * inv;
+            let mut v = jacobian * (inv / FACTORIALS[n - 1]);
             if self.options.position_entropy {
-                v *= ((l - lp) / ell).powi(n as i32) / (1..=n).product::<usize>() as f64;
+                let b = (l - lp) * inv;
+                v *= b * (1.0 / FACTORIALS[n]);
+                let ab = a * b;
+                for _ in 1..n {
+                    v *= ab;
+                }
+            } else {
+                for _ in 1..n {
+                    v *= a;
+                }
             }
             return v.ln();
         }
@@ -556,17 +753,19 @@ impl Ensemble {
         let l = p.length_nm;
         Ok(Local { gap: wh - q.tails_link / l, excess: gh - q.tails_gibbs / l, ..q })
     }
-
-    /// A node's log-weight and parts from its (Lp, G, z) on the nested dual (ε-part: the τ-derivative).
-    fn node_from<D: DualNum<f64> + Copy>(
+    /// A node's log-weight (on W) and parts from its Lp and z on the nested dual (ε-part: the τ-derivative) and its G.
+    #[allow(clippy::too_many_arguments)]
+    fn node_from<D: DualNum<f64> + Copy, W: LogWeight<D>>(
         &self,
         n: usize,
-        (lp, g, z): (Dual<D, f64>, Dual<D, f64>, Dual<D, f64>),
+        lp: Dual<D, f64>,
+        g: D,
+        z: Dual<D, f64>,
         tau: D,
         link_gap: D,
         l: D,
-    ) -> Node<D> {
-        let logw = -g.re / self.theta + self.ln_measure(n, lp.re, l, lp.eps.abs());
+    ) -> Node<D, W> {
+        let logw = -W::of(g) / self.theta + self.ln_measure(n, W::of(lp.re), W::of(l), W::of(lp.eps).abs());
         Node { logw, lp: lp.re, lp_tau: lp.eps, z: z.re, z_tau: z.eps, tau, link_gap }
     }
 
@@ -582,8 +781,8 @@ impl Ensemble {
         let pe = nested(p);
         let t = Dual::new(tau, D::one());
         let q = self.local(ph, &pe, t)?;
-        let parts = combine(&q, t, n, Dual::from_re(k), pe.length_nm);
-        Ok(self.node_from(n, parts, tau, q.gap.re, p.length_nm))
+        let (lp, g, z) = combine(&q, t, n, Dual::from_re(k), pe.length_nm);
+        Ok(self.node_from(n, lp, g.re, z, tau, q.gap.re, p.length_nm))
     }
 
     /// The point of n loops with no plectoneme at torque τ, the root of L·ω(τ)/2π + n·W_loop(τ) = k: the straight
@@ -841,13 +1040,13 @@ impl Ensemble {
     /// carry the derivatives of D (for exact derivatives of ln Z); without, every node is fixed (for the
     /// partial derivatives at fixed τ that the observables use).
     #[allow(clippy::type_complexity)]
-    fn evaluate<D: DualNum<f64> + Copy>(
+    fn evaluate<D: DualNum<f64> + Copy, W: LogWeight<D>>(
         &self,
         p: &Params<D>,
         k: D,
         moving_ends: bool,
-        grid: Option<GridState<'_, D>>,
-    ) -> Result<(Vec<StateNodes<D>>, bool, f64, f64), SolveError> {
+        grid: Option<GridState<'_, D, W>>,
+    ) -> Result<(Vec<StateNodes<D, W>>, bool, f64, f64), SolveError> {
         let m = &self.model;
         let kr = k.re();
         let mut states = Vec::new();
@@ -857,18 +1056,9 @@ impl Ensemble {
         let mut outside_weight = 0.0;
         match straight::state(m, kr) {
             Ok(s) => {
-                let t0 = s.torque_pn_nm.abs();
-                let t = if moving_ends {
-                    Self::refine(t0, |t: D| {
-                        let q = Self::loops_at(m, &nested(p), Dual::new(t, D::one()), 0)?;
-                        Ok(loops_link(&q, 0, Dual::from_re(k)))
-                    })?
-                } else {
-                    D::from(t0)
-                };
-                let node = self.loops_node(p, 0, k, t)?;
-                ln_max = node.logw.re();
-                states.push(StateNodes { n: 0, nodes: vec![(D::one(), node)] });
+                let nodes = weighted::<D, W>(self.loops_nodes(p, 0, k, s.torque_pn_nm.abs(), moving_ends)?);
+                ln_max = nodes[0].1.logw.re();
+                states.push(StateNodes { n: 0, nodes, best: ln_max, relative: vec![1.0] });
             }
             Err(e) if absent(&e) => {}
             Err(e) => return Err(e),
@@ -878,7 +1068,9 @@ impl Ensemble {
             for n in 1..=self.options.max_plectonemes {
                 let found = match grid {
                     Some(state) => state(ph, n, kr, ln_max, &mut neglected)?,
-                    None => self.direct_state(ph, p, n, k, ln_max, moving_ends, &mut neglected)?,
+                    None => {
+                        self.direct_state(ph, p, n, k, ln_max, moving_ends, &mut neglected)?.map(weighted)
+                    }
                 };
                 let Some(nodes) = found else {
                     if n > 1 {
@@ -912,14 +1104,15 @@ impl Ensemble {
                             ),
                         )));
                     }
-                    nd.logw = D::from(f64::NEG_INFINITY);
+                    nd.logw = W::from(f64::NEG_INFINITY);
                 }
                 let best = nodes.iter().map(|(_, nd)| nd.logw.re()).fold(f64::NEG_INFINITY, f64::max);
                 if best == f64::NEG_INFINITY {
                     continue;
                 }
-                let ln_zn = best
-                    + nodes.iter().map(|(wt, nd)| wt.re() * (nd.logw.re() - best).exp()).sum::<f64>().ln();
+                let relative: Vec<f64> = nodes.iter().map(|(_, nd)| (nd.logw.re() - best).exp()).collect();
+                let ln_zn =
+                    best + nodes.iter().zip(&relative).map(|((wt, _), r)| wt.re() * r).sum::<f64>().ln();
                 // a state integrated and found below the neglected weight is left out with its own weight
                 if !moving_ends && self.neglect(ln_zn, ln_max, &mut neglected) {
                     if n > 1 {
@@ -928,7 +1121,7 @@ impl Ensemble {
                     continue;
                 }
                 ln_max = ln_max.max(ln_zn);
-                states.push(StateNodes { n, nodes });
+                states.push(StateNodes { n, nodes, best, relative });
                 if n == self.options.max_plectonemes && ln_zn > ln_max - NEGLIGIBLE {
                     truncated = true;
                 }
@@ -962,21 +1155,10 @@ impl Ensemble {
         moving_ends: bool,
         neglected: &mut f64,
     ) -> Result<Option<Vec<(D, Node<D>)>>, SolveError> {
-        let m = &self.model;
         let win = match self.window(ph, n, k.re(), ln_max, neglected)? {
             None => return Ok(None),
             Some(Region::Window(w)) => w,
-            Some(Region::Curl(t0)) => {
-                let t = if moving_ends {
-                    Self::refine(t0, |t: D| {
-                        let q = Self::loops_at(m, &nested(p), Dual::new(t, D::one()), n)?;
-                        Ok(loops_link(&q, n, Dual::from_re(k)))
-                    })?
-                } else {
-                    D::from(t0)
-                };
-                return Ok(Some(vec![(D::one(), self.loops_node(p, n, k, t)?)]));
-            }
+            Some(Region::Curl(t0)) => return self.loops_nodes(p, n, k, t0, moving_ends).map(Some),
         };
         if !moving_ends && self.neglect(win.peak + (win.b - win.a).ln(), ln_max, neglected) {
             return Ok(None);
@@ -1005,6 +1187,28 @@ impl Ensemble {
         Ok(Some(nodes))
     }
 
+    /// The one node of n loops with no plectoneme at ΔLk = k ([`Self::loops_node`]: the straight state, n = 0, or n
+    /// curls), whose torque is `t0` in f64 (the straight state's, or from [`Self::curl_torque`]); with
+    /// `moving_ends` the torque carries the derivatives of D.
+    fn loops_nodes<D: DualNum<f64> + Copy>(
+        &self,
+        p: &Params<D>,
+        n: usize,
+        k: D,
+        t0: f64,
+        moving_ends: bool,
+    ) -> Result<Vec<(D, Node<D>)>, SolveError> {
+        let t = if moving_ends {
+            Self::refine(t0, |t: D| {
+                let q = Self::loops_at(&self.model, &nested(p), Dual::new(t, D::one()), n)?;
+                Ok(loops_link(&q, n, Dual::from_re(k)))
+            })?
+        } else {
+            D::from(t0)
+        };
+        Ok(vec![(D::one(), self.loops_node(p, n, k, t)?)])
+    }
+
     /// The model's parameters with F seeded (∂/∂F), for the partials at fixed τ that the observables use.
     fn force_seeded(&self) -> Params<Dual64> {
         force_seeded(&self.model)
@@ -1020,23 +1224,45 @@ impl Ensemble {
         k: f64,
         ln_max: f64,
         neglected: &mut f64,
-    ) -> Result<Option<Vec<(Dual64, Node<Dual64>)>>, SolveError> {
+    ) -> Result<Option<Vec<(Dual64, Node<Dual64, f64>)>>, SolveError> {
         let g = &ph.grid;
         let l = self.model.dna.length_nm;
         let (kk, ll) = (Dual::from_re(Dual64::from(k)), Dual::from_re(Dual64::from(l)));
-        let node = |q: &Local<Dual<Dual64, f64>>, t: f64| {
+        let node = |q: &Local<Dual<Dual64, f64>>, t: f64| -> Node<Dual64, f64> {
             let tt = Dual::new(Dual64::from(t), Dual64::from(1.0));
-            self.node_from(n, combine(q, tt, n, kk, ll), Dual64::from(t), q.gap.re, Dual64::from(l))
+            let (lp, gibbs, z) = combine(q, tt, n, kk, ll);
+            self.node_from(n, lp, gibbs.re, z, Dual64::from(t), q.gap.re, Dual64::from(l))
         };
-        let at = |j: usize| node(&g.locals[j], g.tau(j));
+        // a grid torque's node from combine's affine form there
+        let at = |j: usize| -> Node<Dual64, f64> {
+            let p = g.affine[j].at(k, n);
+            let nested = |i: usize| Dual::new(Dual64::new(p[i], p[i + 1]), Dual64::new(p[i + 2], p[i + 3]));
+            let (lp, z) = (nested(0), nested(6));
+            let gap = g.locals[j].gap.re;
+            self.node_from(n, lp, Dual64::new(p[4], p[5]), z, Dual64::from(g.tau(j)), gap, Dual64::from(l))
+        };
         let last = g.locals.len() - 1;
-        let lp = |j: usize| at(j).lp.re;
+        // Lp at grid torque j (its real part alone), to locate the state's feasible grid points
+        let lp = |j: usize| g.affine[j].lp(k, n);
         if lp(0) <= 0.0 {
-            // every grid torque gives Lp ≤ 0: as in [`Self::window`]
-            return self.direct_state(ph, &self.force_seeded(), n, Dual64::from(k), ln_max, false, neglected);
+            // every grid torque gives Lp ≤ 0: as in [`Self::window`], n curls below the table (grid torque 0 is
+            // the table's lowest)
+            return match self.curl_torque(n, k, ph.table.lo_pn_nm)? {
+                Some(t0) => Ok(Some(weighted(self.loops_nodes(
+                    &self.force_seeded(),
+                    n,
+                    Dual64::from(k),
+                    t0,
+                    false,
+                )?))),
+                None => Ok(None),
+            };
         }
         if lp(last) >= l {
-            return self.direct_state(ph, &self.force_seeded(), n, Dual64::from(k), ln_max, false, neglected);
+            // the states fill the molecule: [`Self::window`]'s typed error
+            return Ok(self
+                .direct_state(ph, &self.force_seeded(), n, Dual64::from(k), ln_max, false, neglected)?
+                .map(weighted));
         }
         // the feasible grid points 0 < Lp < L form one run (Lp falls with τ): its ends by bisection
         let first_below = |target: f64| {
@@ -1056,46 +1282,52 @@ impl Ensemble {
         let jb = if lp(last) <= 0.0 { first_below(0.0) - 1 } else { last };
         if jb < ja {
             // no grid point between the two ends: a window narrower than the grid's spacing
-            return self.direct_state(ph, &self.force_seeded(), n, Dual64::from(k), ln_max, false, neglected);
+            return Ok(self
+                .direct_state(ph, &self.force_seeded(), n, Dual64::from(k), ln_max, false, neglected)?
+                .map(weighted));
         }
         let nearest = ((ph.phase.torque_pn_nm - g.lo) / g.h).round().max(0.0) as usize;
         let centre = nearest.clamp(ja, jb);
-        let mut nodes = std::collections::VecDeque::new();
         let c = at(centre);
         // a state whose estimate from the centre (its log-weight there plus ln(√(2π)·width), with a margin of e⁵ for
         // a peak away from the centre) is below the neglected weight is not expanded; not where the centre is
         // clamped to a cut (the peak may then lie between grid torques at the cut)
         let compliance = -c.lp_tau.re * c.link_gap.re;
-        if centre == nearest && centre > ja && centre < jb && compliance > 0.0 && c.logw.re.is_finite() {
-            let estimate = c.logw.re + ((2.0 * PI * self.theta / compliance).sqrt()).ln() + 5.0;
+        if centre == nearest && centre > ja && centre < jb && compliance > 0.0 && c.logw.is_finite() {
+            let estimate = c.logw + ((2.0 * PI * self.theta / compliance).sqrt()).ln() + 5.0;
             if self.neglect(estimate, ln_max, neglected) {
                 return Ok(None);
             }
         }
-        let mut peak = c.logw.re;
-        nodes.push_back((centre, c));
+        // the grid torques from the centre outwards while the integrand is within e^{−30} of its peak: the left
+        // ones (in reverse), then the centre and the right ones
+        let mut peak = c.logw;
+        let mut nodes = Vec::with_capacity(2 * (CUT / 1.5) as usize);
         let mut jl = centre;
         while jl > ja {
             jl -= 1;
             let v = at(jl);
-            peak = peak.max(v.logw.re);
-            nodes.push_front((jl, v));
-            if v.logw.re < peak - CUT {
+            peak = peak.max(v.logw);
+            nodes.push(v);
+            if v.logw < peak - CUT {
                 break;
             }
         }
+        nodes.reverse();
+        nodes.push(c);
         let mut jr = centre;
         while jr < jb {
             jr += 1;
             let v = at(jr);
-            peak = peak.max(v.logw.re);
-            nodes.push_back((jr, v));
-            if v.logw.re < peak - CUT {
+            peak = peak.max(v.logw);
+            nodes.push(v);
+            if v.logw < peak - CUT {
                 break;
             }
         }
+        // nodes[i] is grid torque jl + i
         let weight_at =
-            |j: usize| nodes.iter().find(|(i, _)| *i == j).map_or(f64::NEG_INFINITY, |(_, v)| v.logw.re);
+            |j: usize| if (jl..=jr).contains(&j) { nodes[j - jl].logw } else { f64::NEG_INFINITY };
         let heavy = |j: usize| weight_at(j) > peak - CUT;
         // a cut: the run ends at Lp = L (left) or Lp = 0 (right) while the integrand there still counts
         let mut left_cut = jl == ja && ja > 0 && heavy(ja);
@@ -1135,7 +1367,7 @@ impl Ensemble {
             }
             // the trapezoidal rule: the ends carry e^{−30} of the peak, so their half weights do not matter
             let h = Dual64::from(g.h);
-            return Ok(Some(nodes.into_iter().map(|(_, v)| (h, v)).collect()));
+            return Ok(Some(nodes.into_iter().map(|v| (h, v)).collect()));
         }
         // a cut window: Gauss–Legendre over it, the quantities interpolated from the grid
         let interp = |t: f64| node(&g.at(t), t);
@@ -1164,8 +1396,12 @@ impl Ensemble {
             (true, true) => g.tau(last),
             (true, false) => root(0.0, g.tau(jb), g.tau(jb + 1))?,
             _ => g.tau(jr),
-        };
-        let (x, w) = gauss_legendre_32();
+        }; // the window in widths of the state's integrand: its width at the centre √(θ/C), at least the narrowest
+           // (h/GRID_SPACING) (against Gauss–Legendre rules of 96 points: `docs/model.md` §7)
+        let narrowest = g.h / GRID_SPACING;
+        let sigma =
+            if compliance > 0.0 { (self.theta / compliance).sqrt().max(narrowest) } else { narrowest };
+        let (x, w) = gauss_legendre_for_widths((b - a) / sigma);
         let (half, mid) = (0.5 * (b - a), 0.5 * (b + a));
         Ok(Some(x.iter().zip(w).map(|(xi, wi)| (Dual64::from(half * wi), interp(mid + half * xi))).collect()))
     }
@@ -1185,7 +1421,7 @@ impl Ensemble {
         (p.force_pn, p.length_nm, p.live) = (force_pn, length_nm, true);
         let p = &p;
         let k = if turns.re() < 0.0 { -turns } else { turns };
-        let (states, _, _, _) = self.evaluate(p, k, true, None)?;
+        let (states, _, _, _) = self.evaluate::<D, D>(p, k, true, None)?;
         let top = states
             .iter()
             .flat_map(|s| s.nodes.iter().map(|(_, n)| n.logw.re()))
@@ -1214,27 +1450,26 @@ impl Ensemble {
         let grid = |ph: &Phase, n: usize, k: f64, ln_max: f64, neglected: &mut f64| {
             self.grid_state(ph, n, k, ln_max, neglected)
         };
-        let fast: Option<GridState<'_, Dual64>> = match self.options.quadrature {
+        let fast: Option<GridState<'_, Dual64, f64>> = match self.options.quadrature {
             Quadrature::Grid => Some(&grid),
             Quadrature::Direct => None,
         };
         let (states, truncated, neglected, outside) = self.evaluate(&p, Dual64::from(k), false, fast)?;
-        let top = states
-            .iter()
-            .flat_map(|s| s.nodes.iter().map(|(_, n)| n.logw.re))
-            .fold(f64::NEG_INFINITY, f64::max);
+        let top =
+            states.iter().flat_map(|s| s.nodes.iter().map(|(_, n)| n.logw)).fold(f64::NEG_INFINITY, f64::max);
         let theta = self.theta;
-        let mut components = Vec::new();
-        let mut sums = Vec::new();
+        let mut components = Vec::with_capacity(states.iter().map(|s| s.nodes.len()).sum());
+        let mut sums = Vec::with_capacity(states.len());
         for s in &states {
             // (Z_n, Σ w z, Σ w (z² + var), Σ w τ, Σ w Lp)
             let mut acc = [0.0; 5];
-            let curls = s.n > 0 && s.nodes.iter().all(|(_, nd)| nd.link_gap.re == 0.0);
-            for (wt, nd) in &s.nodes {
-                if !nd.logw.re.is_finite() {
+            let curls = s.n > 0 && s.nodes.iter().all(|(_, nd)| nd.link_gap.re == 0.0); // the nodes' weights relative to the largest of all, e^{logw − top}, from the state's own
+            let scale = (s.best - top).exp();
+            for ((wt, nd), r) in s.nodes.iter().zip(&s.relative) {
+                if !nd.logw.is_finite() {
                     continue;
                 }
-                let wv = wt.re * (nd.logw.re - top).exp();
+                let wv = wt.re * r * scale;
                 // the tails' fluctuation at fixed Lp (at fixed ΔLk for the straight state): θ·∂z/∂F there
                 let var = (theta * (nd.z.eps - nd.z_tau.re * nd.lp.eps / nd.lp_tau.re)).max(0.0);
                 let z = nd.z.re;
@@ -1322,12 +1557,22 @@ impl Grid {
         let count = (((table.hi_pn_nm - table.lo_pn_nm) / h).floor() as usize).max(STENCIL);
         let h = (table.hi_pn_nm - table.lo_pn_nm) / count as f64;
         let locals = (0..=count)
+            .into_par_iter()
             .map(|j| {
                 let t = table.lo_pn_nm + h * j as f64;
                 Ensemble::local_at(m, table, &pe, Dual::new(Dual64::from(t), Dual64::from(1.0)))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(Self { lo: table.lo_pn_nm, h, locals })
+        let rows = locals.iter().map(row).collect();
+        let affine = locals
+            .iter()
+            .enumerate()
+            .map(|(j, q)| {
+                let t = Dual::new(Dual64::from(table.lo_pn_nm + h * j as f64), Dual64::from(1.0));
+                Affine::new(q, t, pe.length_nm)
+            })
+            .collect();
+        Ok(Self { lo: table.lo_pn_nm, h, locals, rows, affine })
     }
 
     /// The grid's torque j.
@@ -1360,25 +1605,14 @@ impl Grid {
             before[i] = before[i - 1] * (s - (i - 1) as f64);
             after[STENCIL - 1 - i] = after[STENCIL - i] * (s - (STENCIL - i) as f64);
         }
-        let w: [f64; STENCIL] = std::array::from_fn(|i| before[i] * after[i] * INVERSE[i]);
-        type Part = Dual<Dual64, f64>;
-        let pick = |f: fn(&Local<Part>) -> Part| {
-            let mut acc = Dual::from(0.0);
-            for (i, wi) in w.iter().enumerate() {
-                acc += f(&self.locals[s0 + i]) * *wi;
+        let mut acc = [0.0; ROW];
+        for (i, r) in self.rows[s0..s0 + STENCIL].iter().enumerate() {
+            let wi = before[i] * after[i] * INVERSE[i];
+            for (a, v) in acc.iter_mut().zip(r) {
+                *a += wi * v;
             }
-            acc
-        };
-        Local {
-            tails_link: pick(|q| q.tails_link),
-            tails_gibbs: pick(|q| q.tails_gibbs),
-            zeta: pick(|q| q.zeta),
-            loop_link: pick(|q| q.loop_link),
-            loop_deficit: pick(|q| q.loop_deficit),
-            loop_gibbs: pick(|q| q.loop_gibbs),
-            gap: pick(|q| q.gap),
-            excess: pick(|q| q.excess),
         }
+        unrow(&acc)
     }
 }
 
@@ -1417,6 +1651,42 @@ mod tests {
             // and G is stationary in τ along the link there (dG/dτ = Δ(τ*)·dLp/dτ = 0 at coexistence)
             assert!(g.eps.abs() < 1e-8 * scale, "{turns}: dG/dτ = {}", g.eps);
         }
+    }
+    #[test]
+    fn the_grid_affine_form_is_combine_at_any_turns_and_count() {
+        // combine at (k, n) against the grid's a + k·b + n·c (b, c exact derivatives) at every grid torque: equal but
+        // for rounding, a few ulps of the largest term (|Lp|, |G|, |z| up to ~1e4 in their units): measured 5.8e-16
+        // of the parts' scale; a term not affine in k or n would be O(1)
+        let m = model();
+        let ens = Ensemble::new(&m, EnsembleOptions::default()).unwrap();
+        let g = &ens.phase.as_ref().unwrap().grid;
+        let l = Dual::from(m.dna.length_nm);
+        let mut worst = 0.0f64;
+        for (j, q) in g.locals.iter().enumerate() {
+            let t = Dual::new(Dual64::from(g.tau(j)), Dual64::from(1.0));
+            for (k, n) in [(0.3, 1), (17.4, 2), (25.0, 5), (39.9, 16)] {
+                let (lp, gibbs, z) = combine(q, t, n, Dual::from(k), l);
+                let exact = [
+                    lp.re.re,
+                    lp.re.eps,
+                    lp.eps.re,
+                    lp.eps.eps,
+                    gibbs.re.re,
+                    gibbs.re.eps,
+                    z.re.re,
+                    z.re.eps,
+                    z.eps.re,
+                    z.eps.eps,
+                ];
+                let affine = g.affine[j].at(k, n);
+                let scale = exact.iter().chain(&g.affine[j].a).map(|v| v.abs()).fold(1.0, f64::max);
+                for (a, e) in affine.iter().zip(&exact) {
+                    worst = worst.max((a - e).abs() / scale);
+                }
+            }
+        }
+        println!("affine against combine: {worst:e} of the scale");
+        assert!(worst < 1e-14, "{worst:e}");
     }
 
     #[test]

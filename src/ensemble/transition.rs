@@ -33,31 +33,79 @@ pub struct Transition {
     pub plectonemic_extension_nm: f64,
 }
 
+/// d ln(P/(1 − P))/d|ΔLk| at a point: 2π(⟨τ⟩_0 − ⟨τ⟩_p)/θ, exact (the module's derivation).
+fn logit_slope(ens: &Ensemble, pt: &EnsemblePoint) -> f64 {
+    let (_, _, tau_p) = pt.plectonemic();
+    let tau_0 = pt.straight().map_or(tau_p, |s| s.torque_mean_pn_nm);
+    2.0 * PI * (tau_0 - tau_p) / ens.weight_temperature_pn_nm()
+}
+
 /// P(n ≥ 1) − target at |ΔLk| = k and its exact derivative in k, P(1 − P)·2π(⟨τ⟩_0 − ⟨τ⟩_p)/θ.
 fn p_minus(ens: &Ensemble, k: f64, target: f64) -> Result<(f64, f64, EnsemblePoint), SolveError> {
     let pt = ens.at(k)?;
-    let (p, _, tau_p) = pt.plectonemic();
-    let tau_0 = pt.straight().map_or(tau_p, |s| s.torque_mean_pn_nm);
-    let d = p * (1.0 - p) * 2.0 * PI * (tau_0 - tau_p) / ens.weight_temperature_pn_nm();
-    Ok((pt.p_plectoneme - target, d, pt))
+    let p = pt.p_plectoneme;
+    let d = p * (1.0 - p) * logit_slope(ens, &pt);
+    Ok((p - target, d, pt))
 }
 
-/// |ΔLk| where P crosses `target` between grid points (lo, P(lo)) and (hi, P(hi)), P(lo) < target ≤ P(hi): Newton
-/// on the exact dP/dΔLk from the interpolation of logit P between them (logit P is linear in ΔLk where Δτ is
-/// constant, so the start is close), safeguarded by the bracket.
+/// ln(P/(1 − P)), finite for P in [0, 1].
+fn logit(p: f64) -> f64 {
+    let p = p.clamp(1e-300, 1.0 - 1e-16);
+    (p / (1.0 - p)).ln()
+}
+
+/// A curve point for the crossings: |ΔLk|, P and d logit P/d|ΔLk|.
+type Sample = (f64, f64, f64);
+
+/// |ΔLk| where P crosses `target` between curve points lo and hi, P(lo) < target ≤ P(hi): Newton on the exact
+/// dP/dΔLk, safeguarded by the bracket, from the root of the cubic Hermite interpolant of logit P through the two
+/// points' values and exact slopes (logit P is nearly linear in ΔLk: on the default curve, 0.2 turns apart, the
+/// start is within 5e-7 turns, 1e-6 in P, and one Newton step ends it).
 fn crossing(
     ens: &Ensemble,
-    (lo, p_lo): (f64, f64),
-    (hi, p_hi): (f64, f64),
+    (lo, p_lo, s_lo): Sample,
+    (hi, p_hi, s_hi): Sample,
     target: f64,
 ) -> Result<(f64, EnsemblePoint), SolveError> {
-    let logit = |p: f64| (p.clamp(1e-300, 1.0 - 1e-16) / (1.0 - p.clamp(1e-300, 1.0 - 1e-16))).ln();
-    let (a, b) = (logit(p_lo), logit(p_hi));
-    let start = if b > a {
-        lo + (hi - lo) * ((logit(target) - a) / (b - a)).clamp(0.0, 1.0)
-    } else {
-        0.5 * (lo + hi)
+    let (a, b, goal) = (logit(p_lo), logit(p_hi), logit(target));
+    let linear = if b > a { ((goal - a) / (b - a)).clamp(0.0, 1.0) } else { 0.5 };
+    // the Hermite cubic in x = (k − lo)/(hi − lo), slopes scaled by hi − lo; where either point has P at 0 or 1 (its
+    // logit clamped, its slope 0/0 or that of a missing state) the linear start
+    let (m0, m1) = (s_lo * (hi - lo), s_hi * (hi - lo));
+    let cubic = |x: f64| {
+        let (h00, h10, h01, h11) = (
+            2.0 * x.powi(3) - 3.0 * x * x + 1.0,
+            x.powi(3) - 2.0 * x * x + x,
+            -2.0 * x.powi(3) + 3.0 * x * x,
+            x.powi(3) - x * x,
+        );
+        let (d00, d10, d01, d11) = (
+            6.0 * x * x - 6.0 * x,
+            3.0 * x * x - 4.0 * x + 1.0,
+            -6.0 * x * x + 6.0 * x,
+            3.0 * x * x - 2.0 * x,
+        );
+        (h00 * a + h10 * m0 + h01 * b + h11 * m1 - goal, d00 * a + d10 * m0 + d01 * b + d11 * m1)
     };
+    let mut x = linear;
+    let interior = |p: f64| p > 1e-300 && p < 1.0 - 1e-15;
+    if interior(p_lo) && interior(p_hi) && m0.is_finite() && m1.is_finite() {
+        for _ in 0..20 {
+            let (v, d) = cubic(x);
+            // a cubic that is not increasing here (or NaN): the linear start
+            if d.is_nan() || d <= 0.0 {
+                x = linear;
+                break;
+            }
+            let next = (x - v / d).clamp(0.0, 1.0);
+            if (next - x).abs() < 1e-15 {
+                x = next;
+                break;
+            }
+            x = next;
+        }
+    }
+    let start = lo + (hi - lo) * x;
     let (k, pt, _) = bracketed_root(
         |k| p_minus(ens, k, target),
         lo,
@@ -71,18 +119,46 @@ fn crossing(
     Ok((k, pt))
 }
 
-/// The two maxima of the extension distribution at `pt`, if it has two: their distance in nm.
+/// The two maxima of the extension distribution at `pt`, if it has two: their distance in nm. The maxima are
+/// bracketed on points spaced at most a quarter of the narrowest significant component's width over the support
+/// (101 to 2001 of them; 101 at the default conditions), and each refined by Newton on dp/dz = 0 with the exact
+/// d²p/dz², to |dp/dz| ≤ 1e-13·p/Δz (Δz the spacing), a few 1e-11 nm.
 fn peak_separation(pt: &EnsemblePoint) -> Option<f64> {
-    let d = pt.distribution(401);
-    let maxima: Vec<(f64, f64)> =
-        d.windows(3).filter(|w| w[1].1 > w[0].1 && w[1].1 >= w[2].1).map(|w| w[1]).collect();
+    let significant = pt.components.iter().filter(|c| c.weight > 1e-6);
+    let narrowest = significant.clone().map(|c| c.std_nm).fold(f64::INFINITY, f64::min);
+    let lo = significant.clone().map(|c| c.extension_nm - 4.0 * c.std_nm).fold(f64::INFINITY, f64::min);
+    let hi = significant.map(|c| c.extension_nm + 4.0 * c.std_nm).fold(f64::NEG_INFINITY, f64::max);
+    let bins = ((hi - lo) / (0.25 * narrowest)).ceil();
+    let d = pt.distribution(if bins.is_finite() { (bins as usize).clamp(101, 2001) } else { 101 });
+    let refine = |w: &[(f64, f64)]| -> (f64, f64) {
+        // a maximum inside the bracket: dp/dz falls through 0 across it (else a flat top at rounding: the grid's)
+        let slope = |z: f64| pt.extension_density_slopes(z)[1];
+        if !(slope(w[0].0) > 0.0 && slope(w[2].0) < 0.0) {
+            return w[1];
+        }
+        let found = bracketed_root(
+            |z| {
+                let [p, dp, ddp] = pt.extension_density_slopes(z);
+                Ok((dp, ddp, p))
+            },
+            w[0].0,
+            w[2].0,
+            w[1].0,
+            false,
+            1e-13 * w[1].1 / (w[2].0 - w[1].0),
+            1e-12 * (w[2].0 - w[0].0),
+            "extension maximum",
+        );
+        found.map_or(w[1], |(z, p, _)| (z, p))
+    };
+    let mut maxima: Vec<(f64, f64)> =
+        d.windows(3).filter(|w| w[1].1 > w[0].1 && w[1].1 >= w[2].1).map(refine).collect();
     if maxima.len() < 2 {
         return None;
     }
     // the two highest
-    let mut m = maxima;
-    m.sort_by(|a, b| b.1.total_cmp(&a.1));
-    Some((m[0].0 - m[1].0).abs())
+    maxima.sort_by(|a, b| b.1.total_cmp(&a.1));
+    Some((maxima[0].0 - maxima[1].0).abs())
 }
 
 /// The transitions of an ensemble curve (its points in any order), on each side where P(n ≥ 1) rises through ½
@@ -91,8 +167,11 @@ pub fn transitions(ens: &Ensemble, points: &[EnsemblePoint]) -> (Vec<Transition>
     let mut out = Vec::new();
     let mut notes = Vec::new();
     for sign in [1.0, -1.0] {
-        let mut side: Vec<(f64, f64)> =
-            points.iter().filter(|p| p.turns * sign > 0.0).map(|p| (p.turns.abs(), p.p_plectoneme)).collect();
+        let mut side: Vec<Sample> = points
+            .iter()
+            .filter(|p| p.turns * sign > 0.0)
+            .map(|p| (p.turns.abs(), p.p_plectoneme, logit_slope(ens, p)))
+            .collect();
         side.sort_by(|a, b| a.0.total_cmp(&b.0));
         let bracket =
             |target: f64| side.windows(2).find(|w| w[0].1 < target && w[1].1 >= target).map(|w| (w[0], w[1]));

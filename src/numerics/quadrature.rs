@@ -45,6 +45,19 @@ pub fn gauss_legendre_32() -> &'static (Vec<f64>, Vec<f64>) {
     RULE.get_or_init(|| gauss_legendre(POINTS))
 }
 
+/// The rule for a Gaussian over a window `widths` standard deviations wide (whole or cut anywhere, times a low
+/// power): the n = 2·widths + 8 point rule, rounded up to a multiple of 4 between 12 and 64, which takes such
+/// integrands to 3e-14 relative up to 20 widths (against mpmath, `scripts/check_gauss_legendre_widths.py`; and
+/// the test below); past ~28 widths the rule stays at 64 points and that bound does not hold. Each rule is
+/// computed once.
+pub fn gauss_legendre_for_widths(widths: f64) -> &'static (Vec<f64>, Vec<f64>) {
+    const RULES: usize = 14;
+    static TABLE: [OnceLock<(Vec<f64>, Vec<f64>)>; RULES] = [const { OnceLock::new() }; RULES];
+    let n = if widths.is_finite() { (2.0 * widths.max(0.0) + 8.0).ceil() as usize } else { 64 };
+    let i = (n.clamp(12, 64).div_ceil(4) - 3).min(RULES - 1);
+    TABLE[i].get_or_init(|| gauss_legendre(4 * (i + 3)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -69,5 +82,32 @@ mod tests {
         let q: f64 = x.iter().zip(w).map(|(x, w)| h * w * (-(h * x).powi(2) / 2.0).exp()).sum();
         let exact = (2.0 * PI).sqrt();
         assert!((q / exact - 1.0).abs() < 3e-12, "{}", q / exact - 1.0);
+    }
+
+    #[test]
+    fn the_rule_for_widths_takes_a_cut_gaussian_to_its_stated_accuracy() {
+        // ∫_0^W e^{−(t − c)²/2} dt against the 200-point rule (its error below 1e-16 for W ≤ 20: the 48-point rule's
+        // is already 3e-14 by mpmath, `scripts/check_gauss_legendre_widths.py`); the peak at the cut, inside it, and
+        // at the window's middle
+        let reference = |w: f64, c: f64| {
+            let (x, wq) = gauss_legendre(200);
+            x.iter()
+                .zip(&wq)
+                .map(|(x, q)| 0.5 * w * q * (-(0.5 * w * (x + 1.0) - c).powi(2) / 2.0).exp())
+                .sum::<f64>()
+        };
+        for w in [4.0, 8.0, 12.0, 16.0, 20.0] {
+            let (x, wq) = gauss_legendre_for_widths(w);
+            assert!(x.len() >= (2.0 * w + 8.0) as usize && x.len() % 4 == 0);
+            for c in [0.0, 1.0, 0.5 * w] {
+                let q: f64 = x
+                    .iter()
+                    .zip(wq)
+                    .map(|(x, q)| 0.5 * w * q * (-(0.5 * w * (x + 1.0) - c).powi(2) / 2.0).exp())
+                    .sum();
+                let rel = q / reference(w, c) - 1.0;
+                assert!(rel.abs() < 3e-14, "{w} widths, peak at {c}: {rel:e}");
+            }
+        }
     }
 }
