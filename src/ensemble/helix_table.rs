@@ -44,7 +44,8 @@ impl HelixTable {
     /// The table on [lo, hi] above a fold of the helix's minimum at τ_fold < lo (pN·nm): below the fold the helix
     /// has no minimum, and at it (r, α) go as √(τ − τ_fold) (a saddle-node), so that g_h and ω_h are analytic in
     /// u = √(τ − τ_fold) and not in τ. The series are in u, on FOLD_NODES nodes. A τ_fold above the true fold by
-    /// δ leaves a singularity at u = ±i√δ, which for δ ≪ lo − τ_fold slows the convergence little.
+    /// δ leaves a singularity at u = ±i√δ, which for δ ≪ lo − τ_fold slows the convergence little. A fold not
+    /// below lo is a typed error.
     pub fn with_fold(
         m: &Model,
         phase: &CoexistencePhase,
@@ -52,6 +53,14 @@ impl HelixTable {
         hi: f64,
         fold: f64,
     ) -> Result<Self, SolveError> {
+        if fold.is_nan() || fold >= lo {
+            return Err(SolveError::Domain(crate::error::DomainError::new(
+                "HelixTable::with_fold",
+                "fold_pn_nm",
+                fold,
+                format!("τ_fold < lo = {} pN·nm", crate::error::show(lo)),
+            )));
+        }
         Self::build(m, phase, lo, hi, Some(fold))
     }
 
@@ -62,7 +71,6 @@ impl HelixTable {
         hi: f64,
         fold: Option<f64>,
     ) -> Result<Self, SolveError> {
-        debug_assert!(fold.is_none_or(|f| f < lo), "the fold below the table");
         let nodes = if fold.is_some() { FOLD_NODES } else { NODES };
         let var = |t: f64| fold.map_or(t, |f| (t - f).sqrt());
         let (ulo, uhi) = (var(lo), var(hi));
@@ -289,6 +297,19 @@ mod tests {
             }
             assert!(worst[0] < 2e-14 && worst[1] < 2e-13, "{f} pN, in u: {worst:?}");
             assert!(worst[2] < 2e-14 && worst[3] < 2e-13, "{f} pN, in τ: {worst:?}");
+        }
+    }
+
+    #[test]
+    fn a_fold_not_below_the_table_is_a_typed_error() {
+        let m = crate::scene::Scene::default().build().unwrap().0.model;
+        let ph = coexistence::coexistence_phase(&m).unwrap();
+        let t = ph.torque_pn_nm;
+        for fold in [0.9 * t, t, f64::NAN] {
+            match HelixTable::with_fold(&m, &ph, 0.9 * t, 1.1 * t, fold) {
+                Err(SolveError::Domain(e)) => assert!(format!("{e}").contains("fold_pn_nm"), "{e}"),
+                other => panic!("fold {fold}: {other:?}"),
+            }
         }
     }
 }
