@@ -335,22 +335,29 @@ def test_families():
 
 def test_the_gil_is_released_while_computing():
     # while another thread computes, this one keeps running Python: with the GIL held for the whole native
-    # call it could not run between the call's start and its end
-    result = {}
+    # call it could not run between the call's start and its end. The curve must compute for at least 50 ms to
+    # tell: its points are multiplied by 4 until it does (4001 points take about 50 ms on the 2-core machine, a
+    # time that moves with the machine's load)
+    points = 4001
+    while True:
+        result = {}
 
-    def work():
-        result["curve"] = plectoneme.curve(turns=np.linspace(0.0, 40.0, 4001), solver__verify="every")
+        def work():
+            result["curve"] = plectoneme.curve(turns=np.linspace(0.0, 40.0, points), solver__verify="every")
 
-    ticks = 0
-    worker = threading.Thread(target=work)
-    worker.start()
-    t0 = time.perf_counter()
-    while worker.is_alive():
-        ticks += 1
-        time.sleep(0.001)
-    elapsed = time.perf_counter() - t0
-    seconds = result["curve"].summary["seconds"]
-    assert seconds > 0.05, f"the computation took {seconds} s: too short to tell"
+        ticks = 0
+        worker = threading.Thread(target=work)
+        worker.start()
+        t0 = time.perf_counter()
+        while worker.is_alive():
+            ticks += 1
+            time.sleep(0.001)
+        elapsed = time.perf_counter() - t0
+        seconds = result["curve"].summary["seconds"]
+        if seconds > 0.05:
+            break
+        assert points < 300_000, f"{points} points took {seconds} s: too short to tell"
+        points *= 4
     # ≥ 1 tick per 10 ms of computing (one per ms when this thread gets a core): the GIL was free
     assert ticks >= seconds / 0.01, f"{ticks} ticks in {elapsed:.3f} s while computing for {seconds:.3f} s"
 
