@@ -379,10 +379,34 @@ fn print_notes(rows: &[Row]) {
     }
 }
 
+/// One table of the survey: a row for each value of the scene key `key`, timed into `timings`.
+fn scan(
+    table: &'static str,
+    key: &str,
+    values: &[f64],
+    options: EnsembleOptions,
+    timings: &mut Vec<(&'static str, f64)>,
+) -> Vec<Row> {
+    let t = Instant::now();
+    let rows =
+        values.iter().map(|&x| survey(table, format!("{x}"), &[format!("{key}={x:?}")], options)).collect();
+    timings.push((table, t.elapsed().as_secs_f64()));
+    rows
+}
+
+/// A table of transitions (one row each, with its csv row) and the rows' notes.
+fn transition_table(csv: &mut String, rows: &[Row], x: &str) {
+    transition_header(x);
+    for r in rows {
+        print_transition_row(r);
+        csv_row(csv, r, None);
+    }
+    print_notes(rows);
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t0 = Instant::now();
     let default = EnsembleOptions::default();
-    let set = |k: &str, v: f64| format!("{k}={v:?}");
     let mut csv = String::from(
         "# ensemble_survey: the sharp model's buckling vs the thermal ensemble's transition (default scene: \
          coexistence, L = 1430 nm, Kb 175, Kt 411, 3 pN, 0.14 M, 298.15 K)\n\
@@ -396,42 +420,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut timings = Vec::new();
 
     // 1. force
-    let t = Instant::now();
-    let rows: Vec<Row> = [0.5, 1.0, 2.0, 3.0, 4.0, 5.0]
-        .iter()
-        .map(|&x| survey("force", format!("{x}"), &[set("conditions.force_pn", x)], default))
-        .collect();
-    timings.push(("force", t.elapsed().as_secs_f64()));
+    let rows = scan("force", "conditions.force_pn", &[0.5, 1.0, 2.0, 3.0, 4.0, 5.0], default, &mut timings);
     println!("## 1. Force (0.14 M, L = 1430 nm, Kb 175, Kt 411 pN·nm²)\n");
-    transition_header("F (pN)");
-    for r in &rows {
-        print_transition_row(r);
-        csv_row(&mut csv, r, None);
-    }
-    print_notes(&rows);
+    transition_table(&mut csv, &rows, "F (pN)");
 
     // 2. salt
-    let t = Instant::now();
-    let rows: Vec<Row> = [0.02, 0.05, 0.1, 0.14, 0.3, 0.5]
-        .iter()
-        .map(|&x| survey("salt", format!("{x}"), &[set("conditions.salt_molar", x)], default))
-        .collect();
-    timings.push(("salt", t.elapsed().as_secs_f64()));
+    let rows =
+        scan("salt", "conditions.salt_molar", &[0.02, 0.05, 0.1, 0.14, 0.3, 0.5], default, &mut timings);
     println!("\n## 2. Salt (3 pN, L = 1430 nm)\n");
-    transition_header("salt (M)");
-    for r in &rows {
-        print_transition_row(r);
-        csv_row(&mut csv, r, None);
-    }
-    print_notes(&rows);
+    transition_table(&mut csv, &rows, "salt (M)");
 
     // 3. length
-    let t = Instant::now();
-    let rows: Vec<Row> = [1000.0, 2000.0, 3000.0, 4000.0, 5000.0]
-        .iter()
-        .map(|&x| survey("length", format!("{x}"), &[set("dna.length_nm", x)], default))
-        .collect();
-    timings.push(("length", t.elapsed().as_secs_f64()));
+    let rows =
+        scan("length", "dna.length_nm", &[1000.0, 2000.0, 3000.0, 4000.0, 5000.0], default, &mut timings);
     println!("\n## 3. Length (3 pN, 0.14 M)\n");
     println!(
         "| L (nm) | Lk0 (turns) | sharp ΔLk_b | sharp σ_b | ens. ΔLk(P=½) | ens. σ(P=½) | shift ens. − sharp \

@@ -8,12 +8,23 @@ window's middle and 7.75 widths from its far end.
     pip install numpy mpmath && python3 scripts/check_gauss_legendre_widths.py
 
 prints, per W, the rule's size and the largest relative error (docs/model.md §7 quotes it: ≤ 3e-14 up to W = 20).
+With --reference it prints instead the exact integrals √(π/2)·(erf((W − c)/√2) + erf(c/√2)) for W = 4, 8, …, 20
+and c = 0, 1, W/2, the reference values of `numerics::quadrature`'s test.
 """
+import sys
 import numpy as np
 from mpmath import mp, quad, exp
 
 mp.dps = 30
 
+if "--reference" in sys.argv:
+    from mpmath import erf, pi, sqrt
+
+    for width in [4, 8, 12, 16, 20]:
+        for c in [0, 1, width / 2]:
+            value = sqrt(pi / 2) * (erf((width - c) / sqrt(2)) + erf(mp.mpf(c) / sqrt(2)))
+            print(f"({width}.0, {float(c)!r}, {float(value)!r}),")
+    sys.exit(0)
 for width in [2, 4, 6, 8, 10, 12, 14, 16, 18, 20]:
     n = int(np.ceil(2 * width + 8))
     n = min(64, max(12, 4 * ((n + 3) // 4)))

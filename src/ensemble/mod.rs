@@ -228,10 +228,8 @@ impl EnsemblePoint {
     /// The density on `bins` points spanning every component's mean ± 4 standard deviations: (z in nm, density
     /// per nm).
     pub fn distribution(&self, bins: usize) -> Vec<(f64, f64)> {
-        let significant = self.components.iter().filter(|c| c.weight > 1e-6);
-        let lo = significant.clone().map(|c| c.extension_nm - 4.0 * c.std_nm).fold(f64::INFINITY, f64::min);
-        let hi = significant.map(|c| c.extension_nm + 4.0 * c.std_nm).fold(f64::NEG_INFINITY, f64::max);
-        if !(lo.is_finite() && hi > lo) || bins < 2 {
+        let Some((lo, hi, _)) = self.support() else { return Vec::new() };
+        if bins < 2 {
             return Vec::new();
         }
         (0..bins)
@@ -240,6 +238,18 @@ impl EnsemblePoint {
                 (z, self.extension_density(z))
             })
             .collect()
+    }
+
+    /// The span of the components above 1e-6 of the weight, each mean ± 4 standard deviations, and the smallest
+    /// of their standard deviations (nm); `None` where there is no such span.
+    pub fn support(&self) -> Option<(f64, f64, f64)> {
+        let (mut lo, mut hi, mut narrowest) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY);
+        for c in self.components.iter().filter(|c| c.weight > 1e-6) {
+            lo = lo.min(c.extension_nm - 4.0 * c.std_nm);
+            hi = hi.max(c.extension_nm + 4.0 * c.std_nm);
+            narrowest = narrowest.min(c.std_nm);
+        }
+        (lo.is_finite() && hi > lo).then_some((lo, hi, narrowest))
     }
 
     /// P(n ≥ 1) and the conditional means over the plectonemic states: (P, ⟨z⟩, ⟨τ⟩).
@@ -276,11 +286,10 @@ struct Phase {
 struct Grid {
     lo: f64,
     h: f64,
-    locals: Vec<Local<Dual<Dual64, f64>>>,
+    /// Each grid torque's quantities as a flat row ([`row`]: 8 quantities × their 4 parts), for interpolation.
+    rows: Vec<[f64; ROW]>,
     /// [`combine`] at each grid torque in its affine form.
     affine: Vec<Affine>,
-    /// The same as flat rows (8 quantities × their 4 parts), for interpolation.
-    rows: Vec<[f64; ROW]>,
 }
 
 /// [`combine`]'s (Lp, G, z) at one torque as affine functions of ΔLk = k and n, which they are (the link is
@@ -454,7 +463,7 @@ fn combine<E: DualNum<f64> + Copy>(q: &Local<E>, t: E, n: usize, k: E, l: E) -> 
 /// [`combine`] with the count n on E (for its derivative in n, [`Affine`]).
 fn combine_count<E: DualNum<f64> + Copy>(q: &Local<E>, t: E, n: E, k: E, l: E) -> (E, E, E) {
     let lp = (k * (2.0 * PI) - q.tails_link - q.loop_link * n) / q.gap;
-    let (g, z) = fixed_lp_count(q, t, n, k, l, lp);
+    let (g, z) = fixed_lp(q, t, n, k, l, lp);
     (lp, g, z)
 }
 
@@ -475,12 +484,7 @@ fn force_seeded(m: &Model) -> Params<Dual64> {
 /// G and z of n plectonemes of total length Lp at torque τ and ΔLk = k: G = L·g + Lp·(g_h − g) + n·(E_loop −
 /// 2πτ·W_loop) + 2πτ·k (the Gibbs energies at torque τ plus the work of the link, equal to G at fixed link on the
 /// constraint), z = (L − Lp)·ζ − n·δ_loop.
-fn fixed_lp<E: DualNum<f64> + Copy>(q: &Local<E>, t: E, n: usize, k: E, l: E, lp: E) -> (E, E) {
-    fixed_lp_count(q, t, E::from(n as f64), k, l, lp)
-}
-
-/// [`fixed_lp`] with the count n on E.
-fn fixed_lp_count<E: DualNum<f64> + Copy>(q: &Local<E>, t: E, n: E, k: E, l: E, lp: E) -> (E, E) {
+fn fixed_lp<E: DualNum<f64> + Copy>(q: &Local<E>, t: E, n: E, k: E, l: E, lp: E) -> (E, E) {
     let g = q.tails_gibbs + lp * q.excess + q.loop_gibbs * n + t * k * (2.0 * PI);
     let z = (l - lp) * q.zeta - q.loop_deficit * n;
     (g, z)
@@ -802,7 +806,7 @@ impl Ensemble {
         let t = Dual::new(tau, D::one());
         let q = Self::loops_at(m, &pe, t, n)?;
         let kk = Dual::from_re(k);
-        let (g, z) = fixed_lp(&q, t, n, kk, pe.length_nm, Dual::from(0.0));
+        let (g, z) = fixed_lp(&q, t, Dual::from(n as f64), kk, pe.length_nm, Dual::from(0.0));
         let link = loops_link(&q, n, kk);
         let mut logw = -g.re / self.theta;
         if self.options.position_entropy && n > 0 {
@@ -1238,10 +1242,15 @@ impl Ensemble {
             let p = g.affine[j].at(k, n);
             let nested = |i: usize| Dual::new(Dual64::new(p[i], p[i + 1]), Dual64::new(p[i + 2], p[i + 3]));
             let (lp, z) = (nested(0), nested(6));
-            let gap = g.locals[j].gap.re;
+            let gap = g.local(j).gap.re;
             self.node_from(n, lp, Dual64::new(p[4], p[5]), z, Dual64::from(g.tau(j)), gap, Dual64::from(l))
         };
-        let last = g.locals.len() - 1;
+        let last = g.last();
+        // the cases the grid does not take, by [`Self::direct_state`]
+        let direct = |neglected: &mut f64| -> Result<Option<Vec<(Dual64, Node<Dual64, f64>)>>, SolveError> {
+            let p = self.force_seeded();
+            Ok(self.direct_state(ph, &p, n, Dual64::from(k), ln_max, false, neglected)?.map(weighted))
+        };
         // Lp at grid torque j (its real part alone), to locate the state's feasible grid points
         let lp = |j: usize| g.affine[j].lp(k, n);
         if lp(0) <= 0.0 {
@@ -1260,9 +1269,7 @@ impl Ensemble {
         }
         if lp(last) >= l {
             // the states fill the molecule: [`Self::window`]'s typed error
-            return Ok(self
-                .direct_state(ph, &self.force_seeded(), n, Dual64::from(k), ln_max, false, neglected)?
-                .map(weighted));
+            return direct(neglected);
         }
         // the feasible grid points 0 < Lp < L form one run (Lp falls with τ): its ends by bisection
         let first_below = |target: f64| {
@@ -1282,9 +1289,7 @@ impl Ensemble {
         let jb = if lp(last) <= 0.0 { first_below(0.0) - 1 } else { last };
         if jb < ja {
             // no grid point between the two ends: a window narrower than the grid's spacing
-            return Ok(self
-                .direct_state(ph, &self.force_seeded(), n, Dual64::from(k), ln_max, false, neglected)?
-                .map(weighted));
+            return direct(neglected);
         }
         let nearest = ((ph.phase.torque_pn_nm - g.lo) / g.h).round().max(0.0) as usize;
         let centre = nearest.clamp(ja, jb);
@@ -1556,23 +1561,26 @@ impl Grid {
         let pe = nested(&force_seeded(m));
         let count = (((table.hi_pn_nm - table.lo_pn_nm) / h).floor() as usize).max(STENCIL);
         let h = (table.hi_pn_nm - table.lo_pn_nm) / count as f64;
-        let locals = (0..=count)
+        let points = (0..=count)
             .into_par_iter()
             .map(|j| {
-                let t = table.lo_pn_nm + h * j as f64;
-                Ensemble::local_at(m, table, &pe, Dual::new(Dual64::from(t), Dual64::from(1.0)))
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let rows = locals.iter().map(row).collect();
-        let affine = locals
-            .iter()
-            .enumerate()
-            .map(|(j, q)| {
                 let t = Dual::new(Dual64::from(table.lo_pn_nm + h * j as f64), Dual64::from(1.0));
-                Affine::new(q, t, pe.length_nm)
+                let q = Ensemble::local_at(m, table, &pe, t)?;
+                Ok((row(&q), Affine::new(&q, t, pe.length_nm)))
             })
-            .collect();
-        Ok(Self { lo: table.lo_pn_nm, h, locals, rows, affine })
+            .collect::<Result<Vec<_>, SolveError>>()?;
+        let (rows, affine) = points.into_iter().unzip();
+        Ok(Self { lo: table.lo_pn_nm, h, rows, affine })
+    }
+
+    /// The grid's last index.
+    fn last(&self) -> usize {
+        self.rows.len() - 1
+    }
+
+    /// The quantities at grid torque j.
+    fn local(&self, j: usize) -> Local<Dual<Dual64, f64>> {
+        unrow(&self.rows[j])
     }
 
     /// The grid's torque j.
@@ -1583,7 +1591,7 @@ impl Grid {
     /// The quantities at torque τ by Lagrange interpolation on the 8 grid points around it (each part, the
     /// derivatives too).
     fn at(&self, t: f64) -> Local<Dual<Dual64, f64>> {
-        let last = self.locals.len() - 1;
+        let last = self.last();
         let j = ((t - self.lo) / self.h).floor().max(0.0) as usize;
         let s0 = j.saturating_sub(STENCIL / 2 - 1).min(last + 1 - STENCIL);
         let s = (t - self.tau(s0)) / self.h;
@@ -1662,10 +1670,10 @@ mod tests {
         let g = &ens.phase.as_ref().unwrap().grid;
         let l = Dual::from(m.dna.length_nm);
         let mut worst = 0.0f64;
-        for (j, q) in g.locals.iter().enumerate() {
+        for (j, q) in (0..=g.last()).map(|j| (j, g.local(j))) {
             let t = Dual::new(Dual64::from(g.tau(j)), Dual64::from(1.0));
             for (k, n) in [(0.3, 1), (17.4, 2), (25.0, 5), (39.9, 16)] {
-                let (lp, gibbs, z) = combine(q, t, n, Dual::from(k), l);
+                let (lp, gibbs, z) = combine(&q, t, n, Dual::from(k), l);
                 let exact = [
                     lp.re.re,
                     lp.re.eps,

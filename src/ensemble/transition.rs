@@ -124,10 +124,7 @@ fn crossing(
 /// (101 to 2001 of them; 101 at the default conditions), and each refined by Newton on dp/dz = 0 with the exact
 /// d²p/dz², to |dp/dz| ≤ 1e-13·p/Δz (Δz the spacing), a few 1e-11 nm.
 fn peak_separation(pt: &EnsemblePoint) -> Option<f64> {
-    let significant = pt.components.iter().filter(|c| c.weight > 1e-6);
-    let narrowest = significant.clone().map(|c| c.std_nm).fold(f64::INFINITY, f64::min);
-    let lo = significant.clone().map(|c| c.extension_nm - 4.0 * c.std_nm).fold(f64::INFINITY, f64::min);
-    let hi = significant.map(|c| c.extension_nm + 4.0 * c.std_nm).fold(f64::NEG_INFINITY, f64::max);
+    let (lo, hi, narrowest) = pt.support()?;
     let bins = ((hi - lo) / (0.25 * narrowest)).ceil();
     let d = pt.distribution(if bins.is_finite() { (bins as usize).clamp(101, 2001) } else { 101 });
     let refine = |w: &[(f64, f64)]| -> (f64, f64) {

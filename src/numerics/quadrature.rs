@@ -47,8 +47,8 @@ pub fn gauss_legendre_32() -> &'static (Vec<f64>, Vec<f64>) {
 
 /// The rule for a Gaussian over a window `widths` standard deviations wide (whole or cut anywhere, times a low
 /// power): the n = 2·widths + 8 point rule, rounded up to a multiple of 4 between 12 and 64, which takes such
-/// integrands to 3e-14 relative up to 20 widths (against mpmath, `scripts/check_gauss_legendre_widths.py`; and
-/// the test below); past ~28 widths the rule stays at 64 points and that bound does not hold. Each rule is
+/// integrands to 3e-14 relative up to 20 widths (against mpmath, `scripts/check_gauss_legendre_widths.py`, whose
+/// exact values the test below checks); past ~28 widths the rule stays at 64 points and that bound does not hold. Each rule is
 /// computed once.
 pub fn gauss_legendre_for_widths(widths: f64) -> &'static (Vec<f64>, Vec<f64>) {
     const RULES: usize = 14;
@@ -86,28 +86,36 @@ mod tests {
 
     #[test]
     fn the_rule_for_widths_takes_a_cut_gaussian_to_its_stated_accuracy() {
-        // ∫_0^W e^{−(t − c)²/2} dt against the 200-point rule (its error below 1e-16 for W ≤ 20: the 48-point rule's
-        // is already 3e-14 by mpmath, `scripts/check_gauss_legendre_widths.py`); the peak at the cut, inside it, and
-        // at the window's middle
-        let reference = |w: f64, c: f64| {
-            let (x, wq) = gauss_legendre(200);
-            x.iter()
-                .zip(&wq)
-                .map(|(x, q)| 0.5 * w * q * (-(0.5 * w * (x + 1.0) - c).powi(2) / 2.0).exp())
-                .sum::<f64>()
-        };
-        for w in [4.0, 8.0, 12.0, 16.0, 20.0] {
+        // ∫_0^W e^{−(t − c)²/2} dt = √(π/2)·(erf((W − c)/√2) + erf(c/√2)) by mpmath at 30 digits
+        // (`scripts/check_gauss_legendre_widths.py --reference`): the peak at the cut, inside it, and at the window's
+        // middle; the script finds the rules' error at most 3e-14 up to 20 widths
+        const EXACT: [(f64, f64, f64); 15] = [
+            (4.0, 0.0, 1.2532347492852287),
+            (4.0, 1.0, 2.1055548366336962),
+            (4.0, 2.0, 2.3925760266452163),
+            (8.0, 0.0, 1.2533141373154988),
+            (8.0, 1.0, 2.108938529204441),
+            (8.0, 4.0, 2.5064694985704574),
+            (12.0, 0.0, 1.2533141373155003),
+            (12.0, 1.0, 2.108938529207649),
+            (12.0, 6.0, 2.5066282696849833),
+            (16.0, 0.0, 1.2533141373155003),
+            (16.0, 1.0, 2.108938529207649),
+            (16.0, 8.0, 2.5066282746309976),
+            (20.0, 0.0, 1.2533141373155003),
+            (20.0, 1.0, 2.108938529207649),
+            (20.0, 10.0, 2.5066282746310007),
+        ];
+        for (w, c, exact) in EXACT {
             let (x, wq) = gauss_legendre_for_widths(w);
             assert!(x.len() >= (2.0 * w + 8.0) as usize && x.len() % 4 == 0);
-            for c in [0.0, 1.0, 0.5 * w] {
-                let q: f64 = x
-                    .iter()
-                    .zip(wq)
-                    .map(|(x, q)| 0.5 * w * q * (-(0.5 * w * (x + 1.0) - c).powi(2) / 2.0).exp())
-                    .sum();
-                let rel = q / reference(w, c) - 1.0;
-                assert!(rel.abs() < 3e-14, "{w} widths, peak at {c}: {rel:e}");
-            }
+            let q: f64 = x
+                .iter()
+                .zip(wq)
+                .map(|(x, q)| 0.5 * w * q * (-(0.5 * w * (x + 1.0) - c).powi(2) / 2.0).exp())
+                .sum();
+            let rel = q / exact - 1.0;
+            assert!(rel.abs() < 3e-14, "{w} widths, peak at {c}: {rel:e}");
         }
     }
 }
